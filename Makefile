@@ -1,0 +1,58 @@
+# Everything a fresh machine with Python 3.11 and make needs: `make lab`, `make test`.
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV ?= .venv
+BIN := $(VENV)/bin
+CHAPTERS ?= $(notdir $(wildcard solutions/[0-9][0-9]_*))
+SUBMISSIONS ?= submissions
+RESULTS ?= results
+JOBS ?= 2
+PYTEST_ARGS ?= -n 2
+
+.PHONY: help venv lab test release grade clean-outputs sandbox-tools bench clean
+
+help:
+	@echo "make lab       create .venv and open JupyterLab on the student notebooks"
+	@echo "make test      create .venv and run the whole test suite"
+	@echo "make release   regenerate notebooks/ from solutions/ (CHAPTERS=01_frames for one)"
+	@echo "make grade     grade SUBMISSIONS=dir into RESULTS=dir with JOBS=n (instructors)"
+	@echo "make bench     time the autograder and the Zhang calibration (benchmarks/)"
+
+$(BIN)/.installed: environment.txt pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -r environment.txt
+	$(BIN)/python -m pip install --quiet --no-deps -e .
+	touch $@
+
+venv: $(BIN)/.installed
+
+lab: venv
+	$(BIN)/jupyter lab --ServerApp.root_dir=notebooks
+
+# The autograder's sandbox is bubblewrap (Debian package); install it when we may.
+sandbox-tools:
+	@command -v bwrap >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    apt-get update -qq && apt-get install -y -qq bubblewrap >/dev/null; \
+	  else echo "bubblewrap is missing: the sandboxed grading tests will be skipped"; fi; }
+
+test: venv sandbox-tools
+	MPLBACKEND=Agg $(BIN)/python -m pytest $(PYTEST_ARGS)
+
+release: venv
+	@for ch in $(CHAPTERS); do \
+	  $(BIN)/nbgrader generate_assignment $$ch --force --no-db --log-level=WARN || exit 1; \
+	done
+
+clean-outputs: venv
+	$(BIN)/jupyter nbconvert --clear-output --inplace solutions/*/*.ipynb
+
+grade: venv sandbox-tools
+	$(BIN)/python -m autograder grade $(SUBMISSIONS) --out $(RESULTS) --jobs $(JOBS)
+
+bench: venv sandbox-tools
+	$(BIN)/python benchmarks/bench_grading.py
+	$(BIN)/python benchmarks/bench_zhang.py
+
+clean:
+	rm -rf $(VENV) data/cache .pytest_cache
