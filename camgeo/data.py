@@ -108,6 +108,11 @@ def fetch(dataset: str, path: str, registry: dict | None = None) -> Path:
             f"Expected sha256 {entry.sha256}, got {got.group(1) if got else 'unknown'}. "
             f"Source: {entry.url}. Nothing was kept in the cache."
         ) from None
+    except OSError as err:  # requests' connection errors are OSErrors too
+        raise DataError(
+            f"{dataset}/{path}: could not download {entry.url} ({err.__class__.__name__}). "
+            f"Without network, point {MIRROR_ENV} at a local copy laid out as <mirror>/{dataset}/{path}."
+        ) from None
     return Path(local)
 
 

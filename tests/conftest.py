@@ -1,0 +1,31 @@
+"""Test-suite set-up shared by every test module.
+
+The data layer reads from the local mirror ``../shared/data`` (set before anything imports
+camgeo.data) into a throw-away cache, so tests never touch the network nor the user's cache.
+"""
+
+import os
+import tempfile
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+SHARED_DATA = (REPO.parent / "shared" / "data").resolve()
+
+if not os.environ.get("CAMGEO_DATA_MIRROR"):
+    os.environ["CAMGEO_DATA_MIRROR"] = str(SHARED_DATA)
+os.environ.setdefault("CAMGEO_DATA_CACHE", tempfile.mkdtemp(prefix="camgeo-cache-"))
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+
+def chapters():
+    """Chapter folders of solutions/ that hold their notebook."""
+    return sorted(
+        p.name for p in (REPO / "solutions").glob("[0-9][0-9]_*") if (p / f"{p.name}.ipynb").is_file()
+    )
+
+
+@pytest.fixture(scope="session")
+def repo():
+    return REPO
