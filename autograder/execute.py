@@ -1,0 +1,193 @@
+"""Execute a notebook, then the trusted-check harness, in one sandboxed kernel.
+
+Wall-time limits: each cell gets ``min(cell_timeout, time left for the
+notebook)``; a cell that overruns is interrupted (``interrupt_mode=message``)
+and, if the kernel does not come back within a grace period, the kernel is
+killed.  Output kept per cell is capped.  A dead kernel is reported with the
+cell that killed it.
+"""
+from __future__ import annotations
+
+import asyncio
+import json
+import os
+import pathlib
+import secrets
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import nbformat
+from jupyter_client.kernelspec import KernelSpec
+from jupyter_client.manager import AsyncKernelManager
+from nbclient import NotebookClient
+from nbclient.exceptions import CellTimeoutError, DeadKernelError
+
+from . import harness, sandbox
+
+GRACE = 10.0
+
+
+class CappedClient(NotebookClient):
+    """NotebookClient that caps the output kept per cell."""
+
+    output_cap = 1 << 20
+
+    def __init__(self, *a, **kw):
+        super().__init__(*a, **kw)
+        self._sizes = {}
+        self._cut = set()
+
+    def output(self, outs, msg, display_id, cell_index):
+        size = len(json.dumps(msg.get("content", {}), default=str))
+        total = self._sizes.get(cell_index, 0) + size
+        self._sizes[cell_index] = total
+        if total > self.output_cap:
+            if cell_index not in self._cut:
+                self._cut.add(cell_index)
+                outs.append(nbformat.v4.new_output(
+                    "stream", name="stderr",
+                    text="\n[autograder: output of this cell exceeded %d bytes and was dropped]\n" % self.output_cap))
+            return None
+        return super().output(outs, msg, display_id, cell_index)
+
+
+class Run:
+    """The result of executing one notebook plus its harness."""
+
+    def __init__(self):
+        self.cell_status = {}      # cell index -> "ok" | "error" | "timeout" | "not-run"
+        self.events = []           # human-readable lines (kernel death, timeouts, caps)
+        self.kernel_died_at = None
+        self.harness = {}          # grade_id -> raw text or None
+        self.harness_error = {}    # grade_id -> message
+        self.seconds = 0.0
+
+
+def _make_km(workdir: pathlib.Path, limits: sandbox.Limits, uid: int, binds, files,
+             sandboxed: bool, home="/home/student", cwd=None, env=None):
+    run = workdir / "run"
+    run.mkdir(parents=True, exist_ok=True)
+    kernel_argv = [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}",
+                   "--HistoryManager.enabled=False", "--IPKernelApp.trio_loop=False"]
+    if sandboxed:
+        if os.geteuid() == 0:
+            os.chown(run, uid, uid)
+        cfg = {"uid": uid, "binds": binds, "rw_binds": [(str(run), str(run))], "files": files,
+               "limits": limits.as_dict(), "argv": kernel_argv, "home": home, "mnt": str(workdir / "mnt"),
+               "cwd": cwd or home, "env": sandbox.kernel_env(home, env)}
+        argv = [sys.executable, "-m", "autograder.launch", json.dumps(cfg), "{connection_file}"]
+    else:
+        argv = kernel_argv
+    spec = KernelSpec(argv=argv, display_name="sandbox", language="python",
+                      interrupt_mode="message", env={} if sandboxed else {
+                          "MPLBACKEND": "Agg", "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"})
+    km = AsyncKernelManager(transport="ipc", ip=str(run / "k"),
+                            connection_file=str(run / "kernel.json"))
+    km._kernel_spec = spec
+    return km
+
+
+async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandboxed, run: Run,
+                   skip_after=None, cwd=None, env=None):
+    km = _make_km(workdir, limits, uid, binds, files, sandboxed, cwd=cwd, env=env)
+    client = CappedClient(nb, km=km, timeout=int(limits.cell_timeout), allow_errors=True,
+                          interrupt_on_timeout=True, startup_timeout=int(limits.kernel_start_timeout),
+                          record_timing=False, iopub_timeout=4,
+                          resources={"metadata": {"path": str(workdir)}})
+    client.output_cap = limits.output_bytes
+    deadline = time.monotonic() + limits.notebook_timeout
+    t0 = time.monotonic()
+    dead = False
+
+    async def run_cell(cell, index, timeout):
+        nonlocal dead
+        client.timeout = max(1, int(timeout))
+        try:
+            await asyncio.wait_for(client.async_execute_cell(cell, index), timeout + GRACE)
+        except asyncio.TimeoutError:
+            run.events.append("cell %d did not stop after %.0f s and an interrupt: kernel killed" % (index, timeout))
+            dead = True
+            return "timeout"
+        except (DeadKernelError, RuntimeError) as exc:
+            dead = True
+            return "died"
+        except CellTimeoutError:
+            return "timeout"
+        if not await km.is_alive():
+            dead = True
+            return "died"
+        if time.monotonic() - started > timeout - 0.05 and any(
+                o.get("output_type") == "error" and o.get("ename") in ("KeyboardInterrupt",)
+                for o in cell.get("outputs", [])):
+            return "timeout"
+        if any(o.get("output_type") == "error" for o in cell.get("outputs", [])):
+            return "error"
+        return "ok"
+
+    try:
+        async with client.async_setup_kernel(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL):
+            for index, cell in enumerate(nb.cells):
+                if cell.cell_type != "code":
+                    continue
+                if skip_after is not None and index >= skip_after:
+                    run.cell_status[index] = "not-run"
+                    continue
+                left = deadline - time.monotonic()
+                if dead or left <= 0:
+                    run.cell_status[index] = "not-run"
+                    continue
+                timeout = min(limits.cell_timeout, left)
+                started = time.monotonic()
+                st = await run_cell(cell, index, timeout)
+                run.cell_status[index] = st
+                if st == "timeout":
+                    run.events.append("cell %d timed out after %.0f s" % (index, timeout) if timeout >= limits.cell_timeout
+                                      else "notebook time limit (%.0f s) reached in cell %d" % (limits.notebook_timeout, index))
+                if st == "died":
+                    run.kernel_died_at = index
+                    run.events.append("the kernel died while running cell %d" % index)
+            if any(s == "not-run" for s in run.cell_status.values()) and not dead and skip_after is None:
+                run.events.append("cells not run: notebook time limit of %.0f s reached" % limits.notebook_timeout)
+            # trusted-check harness: same kernel, after the notebook
+            for gid, cell in harness_cells:
+                if dead:
+                    run.harness[gid] = None
+                    run.harness_error[gid] = "the kernel was dead before the check could run"
+                    continue
+                started = time.monotonic()
+                st = await run_cell(cell, -1, limits.check_timeout)
+                text = "".join(o.get("text", "") for o in cell.outputs
+                               if o.get("output_type") == "stream" and o.get("name") == "stdout")
+                run.harness[gid] = text
+                if st == "timeout":
+                    run.harness_error[gid] = "the function did not return within %.0f s" % limits.check_timeout
+                elif st == "died":
+                    run.harness_error[gid] = "the kernel died while the function was being checked"
+                    run.events.append("the kernel died during the trusted check %s" % gid)
+                if not os.environ.get("AUTOGRADER_DEBUG"):
+                    cell.outputs = []
+                else:
+                    print(cell.outputs)
+    except Exception as exc:  # kernel failed to start etc.
+        run.events.append("kernel failure: %s: %s" % (type(exc).__name__, str(exc)[:300]))
+        for gid, _ in harness_cells:
+            run.harness.setdefault(gid, None)
+            run.harness_error.setdefault(gid, "the kernel failed (%s)" % type(exc).__name__)
+    finally:
+        try:
+            if await km.is_alive():
+                await km.shutdown_kernel(now=True)
+        except Exception:
+            pass
+    run.seconds = time.monotonic() - t0
+    return run
+
+
+def execute(nb, harness_cells, workdir, limits, uid, binds, files, sandboxed=True):
+    """Run ``nb`` (modified in place: outputs) then the harness cells; returns a :class:`Run`."""
+    run = Run()
+    asyncio.run(_execute(nb, harness_cells, workdir, limits, uid, binds, files, sandboxed, run))
+    return run

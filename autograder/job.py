@@ -1,0 +1,263 @@
+"""Grade one (student, chapter) submission: runs in a worker process.
+
+Everything returned is plain data (a dict), so the main process can write the
+gradebook, the state file and the reports; workers write only their own
+autograded notebook and a scratch directory they delete.
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+import os
+import pathlib
+import secrets
+import shutil
+import tempfile
+import time
+import traceback
+
+import nbformat
+import numpy as np
+
+from . import harness, notebook, reference, sandbox, wire
+from .execute import execute
+
+MAX_EXTRA_FILES = 50
+MAX_EXTRA_BYTES = 50 * 1024 * 1024
+
+_SLOT = {"uid": sandbox.BASE_UID}
+
+
+def set_slot(slot: int):
+    _SLOT["uid"] = sandbox.BASE_UID + int(slot)
+
+
+def derive_seed(run_seed: str, *parts: str) -> int:
+    h = hashlib.sha256(("\x1f".join((run_seed,) + tuple(parts))).encode()).digest()
+    return int.from_bytes(h[:16], "little")
+
+
+def _exc_name(t):
+    mod = t.__module__
+    if mod == "__main__" or mod.startswith("reference_"):
+        mod = "<notebook>"
+    return mod + "." + t.__qualname__
+
+
+def expected_results(check, ref, seed):
+    """(cases wire text, list of expected outcomes) for one check and seed."""
+    rng = np.random.default_rng(seed)
+    cases = [tuple(c) for c in check.cases(rng)]
+    text = wire.dumps(cases)
+    fn = getattr(ref, check.function, None)
+    if fn is None:
+        raise RuntimeError("the reference solution has no function %r" % check.function)
+    expected = []
+    for args in wire.loads(text):
+        try:
+            value = fn(*args)
+        except Exception as exc:  # noqa: BLE001
+            expected.append(("raise", _exc_name(type(exc)), str(exc)))
+            continue
+        expected.append(("value", wire.loads(wire.dumps(value)), None))
+    return text, wire.loads(text), expected
+
+
+def _describe_args(args):
+    from .checks import short
+    return ", ".join(short(a, 80) for a in args)
+
+
+def judge(check, cases, expected, status, results):
+    """Compare the kernel's results with the expected ones: (ok, message)."""
+    if status == "missing":
+        return False, "function %s is not defined in the notebook" % check.function
+    if status == "not-callable":
+        return False, "%s is a %s, not a function" % (check.function, results)
+    for i, (args, exp, got) in enumerate(zip(cases, expected, results)):
+        where = "case %d of %d (%s)" % (i + 1, len(cases), _describe_args(args))
+        kind, value, _msg = exp
+        if kind == "raise":
+            raised = [n.replace("__main__.", "<notebook>.") for n in got.get("raised", [])]
+            if "raised" in got and value in raised:
+                continue
+            if "raised" in got:
+                return False, "%s: expected %s to be raised, got %s: %s" % (
+                    where, value.split(".")[-1], raised[0].split(".")[-1] if raised else "?", got.get("msg", ""))
+            return False, "%s: expected %s to be raised (degenerate input), but the function returned" % (
+                where, value.split(".")[-1])
+        if "raised" in got:
+            names = got["raised"]
+            return False, "%s: raised %s: %s" % (where, names[0].split(".")[-1] if names else "?", got.get("msg", ""))
+        if "unencodable" in got:
+            return False, "%s: returned a value that is not plain data (%s)" % (where, got["unencodable"])
+        ok, msg = check.compare(value, got["value"], args)
+        if not ok:
+            return False, "%s: %s" % (where, msg)
+    return True, "passed on %d inputs drawn for this grading run" % len(cases)
+
+
+def _files_for(sub_dir: pathlib.Path, nb_name: str, home: str, chapter: str):
+    """Copy-in list of the submission folder's regular files (no symlinks), capped."""
+    files, notes, total = [], [], 0
+    for p in sorted(sub_dir.iterdir()):
+        if p.name == nb_name or p.name.startswith("."):
+            continue
+        if p.is_symlink() or not p.is_file():
+            if p.is_symlink():
+                notes.append("ignored symlink %s in the submission folder" % p.name)
+            continue
+        size = p.stat().st_size
+        if len(files) >= MAX_EXTRA_FILES or total + size > MAX_EXTRA_BYTES:
+            notes.append("ignored %s (too many or too large files in the submission folder)" % p.name)
+            continue
+        total += size
+        files.append((str(p), "%s/%s/%s" % (home, chapter, p.name)))
+    return files, notes
+
+
+def grade_one(spec: dict) -> dict:
+    """Grade one submission; never raises (a failure is a result with a status)."""
+    t0 = time.monotonic()
+    res = {"student": spec["student"], "chapter": spec["chapter"], "status": "graded",
+           "reason": "", "cells": {}, "anomalies": [], "events": [], "notes": [],
+           "score": 0.0, "max_score": 0.0, "tampering": [], "sha256": spec.get("sha256", "")}
+    try:
+        _grade(spec, res)
+    except notebook.Ungradeable as exc:
+        res["status"] = "ungradeable"
+        res["reason"] = str(exc)
+    except Exception as exc:  # noqa: BLE001  - a grader fault must not stop the class
+        res["status"] = "error"
+        res["reason"] = "grader error: %s: %s" % (type(exc).__name__, exc)
+        res["traceback"] = traceback.format_exc()[-3000:]
+    res["seconds"] = round(time.monotonic() - t0, 3)
+    if res["status"] != "graded":
+        res["score"] = 0.0
+    return res
+
+
+def _grade(spec, res):
+    chapter, student = spec["chapter"], spec["student"]
+    sdir = pathlib.Path(spec["solutions_dir"])
+    limits = sandbox.Limits(**spec["limits"])
+    src_nb = nbformat.read(str(sdir / chapter / ("%s.ipynb" % chapter)), as_version=4)
+    grade_cells = [c for c in src_nb.cells if notebook.nb_meta(c).get("grade")
+                   and not notebook.nb_meta(c).get("solution")]
+    res["max_score"] = float(sum(float(notebook.nb_meta(c).get("points", 0) or 0) for c in grade_cells))
+    for c in grade_cells:
+        m = notebook.nb_meta(c)
+        res["cells"][m["grade_id"]] = {"points": 0.0, "max_points": float(m.get("points", 0) or 0),
+                                       "trusted": False, "own_test": None, "message": "", "function": None}
+    checks = {c.grade_id: c for c in reference.load_checks(chapter, sdir)}
+    ref = reference.load(chapter, sdir)
+
+    sub_path = pathlib.Path(spec["notebook"])
+    sub_nb, notes = notebook.read_submission(sub_path)
+    res["notes"] += notes
+    release = pathlib.Path(spec.get("release_dir") or "") / chapter / ("%s.ipynb" % chapter)
+    rel_nb = nbformat.read(str(release), as_version=4) if release.is_file() else None
+    nb, anomalies = notebook.restore(sub_nb, src_nb, rel_nb)
+    res["anomalies"] = anomalies
+    authors = [src_nb] + ([rel_nb] if rel_nb is not None else [])
+    author_src = notebook.author_sources(*authors)
+
+    calls, per_check = [], {}
+    for gid, cell in res["cells"].items():
+        check = checks.get(gid)
+        if check is None:
+            cell["message"] = "no trusted check is declared for %s: not autograded (tell the instructor)" % gid
+            res["events"].append("no trusted check for %s" % gid)
+            continue
+        cell["function"] = check.function
+        seed = derive_seed(spec["seed"], student, chapter, gid)
+        text, cases, expected = expected_results(check, ref, seed)
+        per_check[gid] = (check, cases, expected)
+        calls.append((gid, check.function, text))
+    for gid, (check, _c, _e) in per_check.items():
+        hits = notebook.forbidden_hits(nb, author_src, check.forbid)
+        if hits:
+            res["cells"][gid]["forbidden"] = ["%s (%s)" % (f, ", ".join(w)) for f, w in hits.items()]
+
+    mark = "@@AG-%s@@" % secrets.token_hex(8)
+    hcells = harness.harness_cells(calls, mark)
+    work = pathlib.Path(tempfile.mkdtemp(prefix="ag-%s-" % chapter, dir=spec.get("scratch")))
+    try:
+        os.chmod(work, 0o711)
+        home = "/home/student"
+        files, fnotes = _files_for(sub_path.parent, sub_path.name, home, chapter)
+        res["notes"] += fnotes
+        binds = [tuple(b) for b in spec["binds"]]
+        run_nb = copy.deepcopy(nb)
+        run = _run(run_nb, hcells, work, limits, binds, files, spec)
+        if run.kernel_died_at is not None and run.harness and all(v is None for v in run.harness.values()):
+            # the kernel died in the notebook: report it, then check the functions
+            # defined before the fatal cell in a fresh kernel
+            died = run.kernel_died_at
+            res["events"] += run.events
+            res["kernel_died"] = died
+            run_nb = copy.deepcopy(nb)
+            hcells = harness.harness_cells(calls, mark)
+            run2 = _run(run_nb, hcells, work, limits, binds, files, spec, skip_after=died)
+            for i in range(died, len(run_nb.cells)):
+                if run_nb.cells[i].cell_type == "code":
+                    run_nb.cells[i].outputs = [nbformat.v4.new_output(
+                        "error", ename="KernelDied", evalue="the kernel died in cell %d" % died, traceback=[])] \
+                        if i == died else []
+            run2.events = ["re-ran cells before cell %d in a fresh kernel to check the functions" % died] + run2.events
+            run = run2
+        res["events"] += run.events
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+    # decide every graded cell
+    gid_cells = {notebook.nb_meta(c).get("grade_id"): c for c in run_nb.cells if notebook.nb_meta(c).get("grade_id")}
+    for gid, cell in res["cells"].items():
+        nbcell = gid_cells.get(gid)
+        if nbcell is not None and nbcell.cell_type == "code":
+            idx = run_nb.cells.index(nbcell)
+            st = run.cell_status.get(idx, "not-run")
+            cell["own_test"] = st == "ok"
+        if gid not in per_check:
+            continue
+        check, cases, expected = per_check[gid]
+        if cell.get("forbidden"):
+            ok, msg = False, "uses a forbidden call: %s. This exercise asks you to implement it yourself." % "; ".join(cell["forbidden"])
+        elif gid in run.harness_error:
+            ok, msg = False, run.harness_error[gid]
+        else:
+            try:
+                status, results = harness.parse(run.harness.get(gid), mark, len(cases))
+                ok, msg = judge(check, cases, expected, status, results)
+            except harness.HarnessError as exc:
+                ok, msg = False, str(exc)
+        cell["trusted"] = bool(ok)
+        cell["message"] = msg
+        cell["points"] = cell["max_points"] if ok else 0.0
+        if cell["own_test"] and not ok and not cell.get("forbidden"):
+            res["tampering"].append("%s: the notebook's own test passed but the trusted check failed (%s)" % (gid, msg[:200]))
+        # annotate the autograded notebook
+        if nbcell is not None and nbcell.cell_type == "code":
+            nbcell.outputs.append(nbformat.v4.new_output(
+                "stream", name="stdout" if ok else "stderr",
+                text="\n[trusted check %s] %s: %s\n" % (gid, "PASSED" if ok else "FAILED", msg)))
+    if any(a.startswith(("edited", "retagged")) for a in res["anomalies"]):
+        res["tampering"].append("locked cells were edited or retagged: " + "; ".join(
+            a for a in res["anomalies"] if a.startswith(("edited", "retagged"))))
+    res["score"] = float(sum(c["points"] for c in res["cells"].values()))
+    if spec.get("autograded_dir"):
+        out = pathlib.Path(spec["autograded_dir"]) / student / chapter
+        out.mkdir(parents=True, exist_ok=True)
+        run_nb.metadata.setdefault("autograder", {})
+        nbformat.write(run_nb, str(out / ("%s.ipynb" % chapter)))
+        res["autograded"] = str(out / ("%s.ipynb" % chapter))
+
+
+def _run(nb, hcells, work, limits, binds, files, spec, skip_after=None):
+    from .execute import Run, _execute
+    import asyncio
+    run = Run()
+    asyncio.run(_execute(nb, hcells, work, limits, _SLOT["uid"], binds, files,
+                         spec.get("sandboxed", True), run, skip_after=skip_after,
+                         cwd="/home/student/%s" % spec["chapter"], env=spec.get("kernel_env")))
+    return run

@@ -1,0 +1,312 @@
+"""Reading submissions, restoring locked cells, and the static scan for forbidden calls."""
+from __future__ import annotations
+
+import ast
+import copy
+import json
+import re
+
+import nbformat
+
+MAX_NOTEBOOK_BYTES = 20 * 1024 * 1024
+
+
+class Ungradeable(Exception):
+    """The submission cannot be graded at all (reason in the message)."""
+
+
+def nb_meta(cell):
+    return (cell.get("metadata", {}) or {}).get("nbgrader", {}) or {}
+
+
+def read_submission(path):
+    """Read a submitted notebook strictly; returns (nb, notes)."""
+    notes = []
+    try:
+        size = path.stat().st_size
+    except OSError as exc:
+        raise Ungradeable("cannot read the notebook: %s" % exc.strerror)
+    if size > MAX_NOTEBOOK_BYTES:
+        raise Ungradeable("notebook too large (%d bytes, cap %d)" % (size, MAX_NOTEBOOK_BYTES))
+    raw = path.read_bytes()
+    try:
+        data = json.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError:
+        raise Ungradeable("the notebook is not UTF-8 text")
+    except json.JSONDecodeError as exc:
+        raise Ungradeable("the notebook is not valid JSON (%s at line %d); truncated or corrupted file?" % (exc.msg, exc.lineno))
+    if not isinstance(data, dict) or "cells" not in data and "worksheets" not in data:
+        raise Ungradeable("the file is JSON but not a notebook")
+    major = data.get("nbformat")
+    if major != 4:
+        if major == 3:
+            try:
+                nb = nbformat.reads(raw.decode("utf-8"), as_version=4)
+            except Exception as exc:  # noqa: BLE001
+                raise Ungradeable("nbformat 3 notebook that could not be converted: %s" % str(exc)[:200])
+            notes.append("notebook was in nbformat 3; converted to nbformat 4 for grading")
+        else:
+            raise Ungradeable("unsupported notebook format nbformat=%r (need 4)" % (major,))
+    else:
+        try:
+            nb = nbformat.from_dict(data)
+        except Exception as exc:  # noqa: BLE001
+            raise Ungradeable("malformed notebook: %s" % str(exc)[:200])
+    if not isinstance(nb.get("cells"), list):
+        raise Ungradeable("malformed notebook: no list of cells")
+    for i, cell in enumerate(nb.cells):
+        if not isinstance(cell, dict) or cell.get("cell_type") not in ("code", "markdown", "raw"):
+            raise Ungradeable("malformed notebook: cell %d is not a valid cell" % i)
+        src = cell.get("source", "")
+        if isinstance(src, list):
+            if not all(isinstance(s, str) for s in src):
+                raise Ungradeable("malformed notebook: cell %d has a bad source" % i)
+            cell["source"] = "".join(src)
+        elif not isinstance(src, str):
+            raise Ungradeable("malformed notebook: cell %d has a bad source" % i)
+        md = cell.get("metadata")
+        if not isinstance(md, dict):
+            cell["metadata"] = nbformat.NotebookNode()
+        elif not isinstance(md.get("nbgrader", {}), dict) or not isinstance(md.get("tags", []), list):
+            md.pop("nbgrader", None) if not isinstance(md.get("nbgrader", {}), dict) else md.pop("tags", None)
+            notes.append("cell %d had malformed metadata (ignored)" % i)
+        if cell["cell_type"] == "code":
+            cell["outputs"] = []
+            cell["execution_count"] = None
+    return nb, notes
+
+
+def _keyfields(meta):
+    return {k: meta.get(k) for k in ("grade", "solution", "locked", "points", "task")}
+
+
+def restore(sub, src, release=None):
+    """Return (nb, anomalies): ``sub`` with the source's locked cells restored.
+
+    Like nbgrader's OverwriteCells: a locked (or graded, non-solution) cell of
+    the source replaces the submission's copy; metadata of every nbgrader cell
+    comes from the source.  Also detects and repairs deleted, duplicated,
+    reordered, retagged and edited cells (each is reported).
+    """
+    anomalies = []
+    src_cells = [c for c in src.cells if nb_meta(c).get("grade_id")]
+    src_by_id = {nb_meta(c)["grade_id"]: c for c in src_cells}
+    order = [nb_meta(c)["grade_id"] for c in src_cells]
+    accepted = {gid: {c.source.strip()} for gid, c in src_by_id.items()}
+    if release is not None:
+        for c in release.cells:
+            gid = nb_meta(c).get("grade_id")
+            if gid in accepted:
+                accepted[gid].add(c.source.strip())
+    out = []
+    seen = []
+    for cell in sub.cells:
+        meta = nb_meta(cell)
+        gid = meta.get("grade_id")
+        if gid is None:
+            out.append(cell)
+            continue
+        ref = src_by_id.get(gid)
+        if ref is None:
+            anomalies.append("unknown cell id %r (its nbgrader metadata was removed)" % gid)
+            cell.metadata.pop("nbgrader", None)
+            out.append(cell)
+            continue
+        rmeta = nb_meta(ref)
+        locked = rmeta.get("locked") or (rmeta.get("grade") and not rmeta.get("solution"))
+        if gid in seen:
+            anomalies.append("duplicated cell %r (the copy was %s)" % (gid, "dropped" if locked else "kept as a plain cell"))
+            if not locked:
+                cell.metadata.pop("nbgrader", None)
+                out.append(cell)
+            continue
+        seen.append(gid)
+        if _keyfields(meta) != _keyfields(rmeta) or cell.cell_type != ref.cell_type:
+            anomalies.append("retagged cell %r (metadata restored)" % gid)
+        new = copy.deepcopy(cell)
+        new.cell_type = ref.cell_type
+        new.metadata["nbgrader"] = copy.deepcopy(ref.metadata["nbgrader"])
+        if locked:
+            if cell.source.strip() not in accepted[gid]:
+                anomalies.append("edited locked cell %r (restored from the source)" % gid)
+            new.source = ref.source
+        if new.cell_type == "code":
+            new.setdefault("outputs", [])
+            new.setdefault("execution_count", None)
+        else:
+            new.pop("outputs", None)
+            new.pop("execution_count", None)
+        out.append(new)
+    # deleted cells: re-insert after the cell of the preceding grade_id
+    for i, gid in enumerate(order):
+        if gid in seen:
+            continue
+        anomalies.append("deleted cell %r (restored from the source)" % gid)
+        pos = 0
+        for prev in reversed(order[:i]):
+            idx = [j for j, c in enumerate(out) if nb_meta(c).get("grade_id") == prev]
+            if idx:
+                pos = idx[0] + 1
+                break
+        out.insert(pos, copy.deepcopy(src_by_id[gid]))
+        seen.append(gid)
+    present = [nb_meta(c)["grade_id"] for c in out if nb_meta(c).get("grade_id") in src_by_id]
+    if present != order:
+        anomalies.append("cells reordered (grade ids in the order %s)" % ", ".join(present))
+    nb = copy.deepcopy(sub)
+    nb.cells = out
+    for c in nb.cells:
+        c.setdefault("id", None)
+        if not c.get("id"):
+            c.pop("id", None)
+    nb.nbformat, nb.nbformat_minor = 4, max(int(nb.get("nbformat_minor", 4) or 4), 4)
+    try:
+        nbformat.validator.normalize(nb)
+    except Exception:
+        pass
+    return nb, anomalies
+
+
+# ---------------------------------------------------------------- static scan
+def _canon(name: str) -> str:
+    for short, full in (("np.", "numpy."), ("sp.", "scipy."), ("plt.", "matplotlib.pyplot.")):
+        if name.startswith(short):
+            return full + name[len(short):]
+    return name
+
+
+def _strip_magics(src):
+    return "\n".join("" if l.lstrip().startswith(("%", "!")) else l for l in src.splitlines())
+
+
+class _Scanner(ast.NodeVisitor):
+    def __init__(self, aliases):
+        self.aliases = aliases   # local name -> dotted
+        self.uses = []           # (dotted, lineno)
+
+    def dotted(self, node):
+        if isinstance(node, ast.Name):
+            return self.aliases.get(node.id, node.id)
+        if isinstance(node, ast.Attribute):
+            base = self.dotted(node.value)
+            return base + "." + node.attr if base else None
+        if isinstance(node, ast.Call):
+            f = self.dotted(node.func)
+            if f in ("importlib.import_module", "__import__", "builtins.__import__") and node.args and \
+                    isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str):
+                return node.args[0].value
+            if f in ("getattr", "builtins.getattr") and len(node.args) >= 2 and \
+                    isinstance(node.args[1], ast.Constant) and isinstance(node.args[1].value, str):
+                base = self.dotted(node.args[0])
+                return base + "." + node.args[1].value if base else None
+        if isinstance(node, ast.Subscript):
+            base = self.dotted(node.value)
+            key = node.slice
+            if base == "sys.modules" and isinstance(key, ast.Constant) and isinstance(key.value, str):
+                return key.value
+            if base and base.endswith("__dict__") and isinstance(key, ast.Constant) and isinstance(key.value, str):
+                return base[: -len(".__dict__")] + "." + key.value
+        return None
+
+    def visit_Import(self, node):
+        for a in node.names:
+            if a.asname:
+                self.aliases[a.asname] = a.name
+            self.uses.append((a.name, node.lineno))
+
+    def visit_ImportFrom(self, node):
+        if node.module and not node.level:
+            for a in node.names:
+                full = node.module + "." + a.name
+                self.aliases[a.asname or a.name] = full
+                self.uses.append((full, node.lineno))
+
+    def visit_Assign(self, node):
+        d = self.dotted(node.value)
+        if d and "." in d or (d and isinstance(node.value, ast.Call)):
+            for t in node.targets:
+                if isinstance(t, ast.Name):
+                    self.aliases[t.id] = d
+        self.generic_visit(node)
+
+    def visit_Attribute(self, node):
+        d = self.dotted(node)
+        if d:
+            self.uses.append((d, node.lineno))
+        self.generic_visit(node)
+
+    def visit_Call(self, node):
+        d = self.dotted(node)
+        if d:
+            self.uses.append((d, node.lineno))
+        f = self.dotted(node.func)
+        if f in ("exec", "eval", "builtins.exec", "builtins.eval") and node.args and \
+                isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str):
+            try:
+                inner = ast.parse(node.args[0].value)
+                self.visit(inner)
+            except SyntaxError:
+                pass
+        self.generic_visit(node)
+
+    def visit_Name(self, node):
+        if node.id in self.aliases:
+            self.uses.append((self.aliases[node.id], node.lineno))
+
+    def visit_Subscript(self, node):
+        d = self.dotted(node)
+        if d:
+            self.uses.append((d, node.lineno))
+        self.generic_visit(node)
+
+
+def forbidden_hits(nb, author_sources, forbid):
+    """Map forbidden dotted name -> list of 'cell N line L' where student-edited code uses it."""
+    if not forbid:
+        return {}
+    canon = {f: _canon(f) for f in forbid}
+    aliases = {"np": "numpy", "plt": "matplotlib.pyplot"}
+    hits = {}
+    for idx, cell in enumerate(nb.cells):
+        if cell.cell_type != "code":
+            continue
+        meta = nb_meta(cell)
+        src = _strip_magics(cell.source)
+        try:
+            tree = ast.parse(src)
+        except SyntaxError:
+            continue
+        scanner = _Scanner(aliases)
+        scanner.visit(tree)
+        editable = meta.get("solution") or not (meta.get("locked") or meta.get("grade")) and \
+            cell.source.strip() not in author_sources
+        if not editable:
+            continue
+        for used, line in scanner.uses:
+            u = _canon(used)
+            for f, cf in canon.items():
+                if u == cf or u.startswith(cf + "."):
+                    hits.setdefault(f, []).append("cell %d line %d" % (idx, line))
+    return {f: sorted(set(v)) for f, v in hits.items()}
+
+
+def author_sources(*nbs):
+    """Sources of the author's non-solution code cells (not scanned for forbidden calls)."""
+    out = set()
+    for nb in nbs:
+        for c in nb.cells:
+            if c.cell_type == "code" and not nb_meta(c).get("solution"):
+                out.add(c.source.strip())
+    return out
+
+
+def cell_passed(cell):
+    """Whether an executed code cell produced no error output."""
+    return not any(o.get("output_type") == "error" for o in cell.get("outputs", []))
+
+
+SAFE_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.@+-]{0,63}$")
+
+
+def valid_student_id(s: str) -> bool:
+    return bool(SAFE_ID.match(s)) and ".." not in s

@@ -1,0 +1,173 @@
+"""Run a Jupyter kernel inside a bubblewrap sandbox with resource caps.
+
+The kernel runs as an unprivileged uid (one per worker slot), in fresh user,
+pid, network, ipc, uts and cgroup namespaces (``bwrap --unshare-all``: no
+network at all), with a root filesystem that holds only:
+
+* ``/usr`` (system libraries), read-only, and /proc, /dev minimal;
+* the Python installation and the virtual environment, read-only, bound from
+  file descriptors the (root) launcher opened, so that the unprivileged kernel
+  can use an interpreter that lives under a private directory such as /root;
+* the course's shared package ``camgeo/`` (read-only) and the course data
+  directories (read-only);
+* a size-capped tmpfs HOME holding a copy of the submission's folder;
+* the directory with the ZeroMQ ipc sockets (the only host path it can write).
+
+Caps (``setrlimit`` in the launcher, inherited by bwrap and the kernel):
+address space, CPU seconds, number of processes, file size, open files, no
+core dumps.  Wall-time limits per cell and per notebook are enforced by the
+executor (:mod:`autograder.execute`).
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import sysconfig
+
+BWRAP = shutil.which("bwrap")
+BASE_UID = 61000
+
+
+@dataclasses.dataclass
+class Limits:
+    cpu_seconds: int = 300           # RLIMIT_CPU of each kernel process
+    memory_bytes: int = 4 << 30      # RLIMIT_AS (address space)
+    nproc: int = 96                  # RLIMIT_NPROC (threads count too)
+    fsize_bytes: int = 64 << 20      # RLIMIT_FSIZE
+    nofile: int = 256                # RLIMIT_NOFILE
+    home_bytes: int = 256 << 20      # tmpfs size of the kernel's HOME
+    cell_timeout: float = 60.0       # wall seconds per notebook cell
+    notebook_timeout: float = 300.0  # wall seconds for the whole notebook
+    check_timeout: float = 30.0      # wall seconds per trusted check (all its cases)
+    output_bytes: int = 1 << 20      # output kept per cell; the rest is dropped
+    kernel_start_timeout: float = 60.0
+
+    def as_dict(self):
+        return dataclasses.asdict(self)
+
+
+def python_roots():
+    """Directories the kernel's interpreter needs: prefix(es) of the interpreter and venv."""
+    roots = {pathlib.Path(sys.prefix).resolve(), pathlib.Path(sys.base_prefix).resolve(),
+             pathlib.Path(sys.exec_prefix).resolve(), pathlib.Path(sys.base_exec_prefix).resolve()}
+    exe = pathlib.Path(sys.executable)
+    # the venv's python is a symlink into the base installation
+    try:
+        roots.add(exe.resolve().parent.parent)
+    except OSError:
+        pass
+    out = []
+    for r in sorted(roots, key=lambda p: len(str(p))):
+        if str(r).startswith("/usr") or r == pathlib.Path("/"):
+            continue
+        if any(str(r).startswith(str(o) + "/") for o in out):
+            continue
+        out.append(r)
+    return out
+
+
+def default_ro_binds(course_dir=None, data_dirs=()):
+    """(source, dest) read-only binds: python, the shared package camgeo, course data."""
+    binds = [(str(p), str(p)) for p in python_roots()]
+    from . import reference
+    root = pathlib.Path(course_dir) if course_dir else reference.ROOT
+    camgeo = (root / "camgeo")
+    if not camgeo.is_dir():
+        camgeo = reference.ROOT / "camgeo"
+    if camgeo.is_dir():
+        binds.append((str(camgeo.resolve()), "/opt/course/camgeo"))
+        # an editable install may point at the real path: bind there as well
+        binds.append((str(camgeo.resolve()), str(camgeo.resolve())))
+        reg = camgeo.resolve().parent / "data"
+        if reg.is_dir():
+            binds.append((str(reg), str(reg)))
+    for d in data_dirs:
+        if d and pathlib.Path(d).is_dir():
+            binds.append((str(pathlib.Path(d).resolve()), str(pathlib.Path(d).resolve())))
+    seen, out = set(), []
+    for b in binds:
+        if b[1] not in seen:
+            seen.add(b[1])
+            out.append(b)
+    return out
+
+
+_AVAILABLE = None
+
+
+def available() -> tuple[bool, str]:
+    """Whether bubblewrap works here as an unprivileged user; (ok, reason)."""
+    global _AVAILABLE
+    if _AVAILABLE is not None:
+        return _AVAILABLE
+    if BWRAP is None:
+        _AVAILABLE = (False, "bubblewrap (bwrap) is not installed: apt-get install -y bubblewrap")
+        return _AVAILABLE
+    if os.geteuid() != 0:
+        # without root we cannot switch to a dedicated uid; still sandboxed by namespaces
+        pass
+    import tempfile
+    tmp = tempfile.mkdtemp(prefix="ag-probe-")
+    os.chmod(tmp, 0o711)
+    cfg = {"uid": BASE_UID, "binds": [(str(p), str(p)) for p in python_roots()],
+           "limits": Limits().as_dict(), "files": [], "mnt": os.path.join(tmp, "mnt"),
+           "argv": [sys.executable, "-c", "import sys"], "env": kernel_env("/home/student")}
+    try:
+        r = subprocess.run([sys.executable, "-m", "autograder.launch", json.dumps(cfg)],
+                           capture_output=True, text=True, timeout=30)
+        shutil.rmtree(tmp, ignore_errors=True)
+        ok = r.returncode == 0
+        _AVAILABLE = (ok, "" if ok else "bubblewrap does not work here: %s" % (r.stderr.strip()[-300:]))
+    except Exception as exc:  # noqa: BLE001
+        _AVAILABLE = (False, "bubblewrap does not work here: %s" % exc)
+    return _AVAILABLE
+
+
+def bwrap_argv(cfg: dict, fds: dict) -> list:
+    """The bwrap command line for a launcher config; ``fds`` maps bind sources to open fds."""
+    lim = cfg["limits"]
+    home = cfg.get("home", "/home/student")
+    a = [BWRAP, "--unshare-all", "--die-with-parent", "--new-session", "--clearenv",
+         "--ro-bind", "/usr", "/usr",
+         "--symlink", "usr/lib", "/lib", "--symlink", "usr/lib64", "/lib64",
+         "--symlink", "usr/bin", "/bin", "--symlink", "usr/sbin", "/sbin",
+         "--proc", "/proc", "--dev", "/dev",
+         "--tmpfs", "/tmp", "--dir", "/etc"]
+    for f in ("/etc/ld.so.cache", "/etc/localtime", "/etc/nsswitch.conf"):
+        if os.path.exists(f):
+            a += ["--ro-bind", f, f]
+    a += ["--size", str(int(lim["home_bytes"])), "--tmpfs", "/home",
+          "--dir", home, "--dir", cfg.get("cwd", home)]
+    for src, dest in cfg["binds"]:
+        a += ["--ro-bind", src, dest]
+    for src, dest in cfg.get("rw_binds", []):
+        a += ["--bind", src, dest]
+    for src, dest in cfg.get("files", []):
+        a += ["--file", str(fds[src]), dest]
+    a += ["--remount-ro", "/"] if False else []
+    a += ["--chdir", cfg.get("cwd", home)]
+    for k, v in cfg.get("env", {}).items():
+        a += ["--setenv", k, v]
+    a += ["--"] + list(cfg["argv"])
+    return a
+
+
+def kernel_env(home: str, extra=None) -> dict:
+    env = {
+        "HOME": home, "PATH": "%s:/usr/bin:/bin" % os.path.dirname(sys.executable),
+        "LANG": "C.UTF-8", "MPLBACKEND": "Agg", "MPLCONFIGDIR": home + "/.mpl",
+        "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+        "NUMEXPR_NUM_THREADS": "1", "PYTHONNOUSERSITE": "1", "PYTHONDONTWRITEBYTECODE": "1",
+        "PYTHONPATH": "/opt/course", "IPYTHONDIR": home + "/.ipython",
+        "JUPYTER_PLATFORM_DIRS": "1", "TMPDIR": "/tmp",
+    }
+    for k in ("VIRTUAL_ENV",):
+        if k in os.environ:
+            env[k] = os.environ[k]
+    env.update(extra or {})
+    return env
