@@ -1,0 +1,241 @@
+"""Trusted checks of chapter 04 (radial and tangential lens distortion).
+
+One check per autograded test cell. The grader calls the reference (the solution notebook) and
+the student's function on the same seeded cases. Inputs are built here with plain numpy only
+(no answers): seeded cameras, poses, point sets and distortion coefficients, including strong
+distortion where OpenCV's fixed point diverges (``undistort_newton`` must still converge) and
+points beyond a barrel lens's fold (it must return NaN and ``ok = False`` there). Where the
+reference raises ``ValueError`` (bad coefficient count, point behind the camera, fewer than 8 or
+coplanar points, inseparable k1/k2, empty image) the student's function must raise it too.
+"""
+import numpy as np
+
+from autograder.checks import Check, allclose, up_to_sign
+
+FORBID_CV = ("cv2.projectPoints", "cv2.undistortPoints", "cv2.initUndistortRectifyMap",
+             "cv2.undistort", "cv2.undistortImagePoints", "cv2.calibrateCamera")
+
+
+# ----------------------------------------------------------------- plain helpers (no answers)
+def _rotation(rng):
+    Q, R = np.linalg.qr(rng.normal(size=(3, 3)))
+    Q = Q * np.sign(np.diag(R))
+    return Q if np.linalg.det(Q) > 0 else -Q
+
+
+def _look_at(eye, target):
+    """World-to-camera R, t of a camera at eye looking at target.
+
+    Image "up" is world +z, or world -y when the camera looks (nearly) along the z axis.
+    """
+    eye, target = np.asarray(eye, float), np.asarray(target, float)
+    f = target - eye
+    f /= np.linalg.norm(f)
+    right = np.cross(f, [0.0, 0.0, 1.0])
+    if np.linalg.norm(right) < 0.3:
+        right = np.cross(f, [0.0, -1.0, 0.0])
+    right /= np.linalg.norm(right)
+    down = np.cross(f, right)
+    R = np.stack([right, down, f])
+    return R, -R @ eye
+
+
+def _K(rng, skew=True):
+    return np.array([[rng.uniform(600, 950), rng.normal(0, 1.5) if skew else 0.0, rng.uniform(280, 360)],
+                     [0.0, rng.uniform(600, 950), rng.uniform(200, 280)],
+                     [0.0, 0.0, 1.0]])
+
+
+def _dist(rng, scale=(0.25, 0.08, 0.004, 0.004, 0.02)):
+    return rng.normal(scale=scale)
+
+
+def _project(X, R, t, K, k1=0.0, k2=0.0):
+    """Radial-only projection used to build Tsai / Zhang inputs (independent of the answers)."""
+    Xc = X @ R.T + t
+    x, y = Xc[:, 0] / Xc[:, 2], Xc[:, 1] / Xc[:, 2]
+    L = 1 + (x * x + y * y) * (k1 + k2 * (x * x + y * y))
+    return np.column_stack([K[0, 0] * x * L + K[0, 1] * y * L + K[0, 2], K[1, 1] * y * L + K[1, 2]])
+
+
+def _tsai_scene(rng, n):
+    X = rng.uniform(-1, 1, size=(n, 3))
+    eye = rng.normal(size=3)
+    eye = 5.5 * eye / np.linalg.norm(eye)
+    R, t = _look_at(eye, rng.normal(scale=0.3, size=3))
+    return X, R, t
+
+
+# ----------------------------------------------------------------------------- cases
+def _cases_distort(rng):
+    cases = []
+    for n in (1, 6, 40):
+        xy = rng.uniform(-0.9, 0.9, size=(n, 2))
+        d = _dist(rng)
+        cases += [(xy, d), (xy, d[:4].tolist())]
+    cases.append((np.zeros((3, 2)), [0.4, 0.2, 0.05, -0.05, 0.3]))
+    cases.append((rng.uniform(-1, 1, (4, 2)), [0.0, 0.0, 0.02, 0.0]))          # p1 alone
+    cases.append((rng.uniform(-1, 1, (4, 2)), [0.0, 0.0, 0.0, 0.02]))          # p2 alone
+    cases.append((rng.uniform(-1, 1, (3, 2)), [0.1, 0.2, 0.3]))                # ValueError
+    return cases
+
+
+def _cases_jacobian(rng):
+    cases = []
+    for n in (1, 8, 30):
+        xy = rng.uniform(-1.0, 1.0, size=(n, 2))
+        d = _dist(rng, (0.3, 0.1, 0.02, 0.02, 0.05))
+        cases += [(xy, d), (xy, d[:4])]
+    cases.append((rng.uniform(-1, 1, (5, 2)), [0.0, 0.0, 0.03, -0.02]))
+    cases.append((rng.uniform(-1, 1, (2, 2)), [0.1] * 6))                      # ValueError
+    return cases
+
+
+def _cases_fixed_point(rng):
+    cases = []
+    for n, its in ((1, 5), (15, 0), (20, 1), (30, 5), (25, 12)):
+        d = _dist(rng)
+        xyd = rng.uniform(-0.6, 0.6, size=(n, 2))
+        cases.append((xyd, d, its))
+    cases.append((rng.uniform(-0.5, 0.5, (10, 2)), _dist(rng)[:4]))           # default iterations
+    # OpenCV's guard L < 0: points go back to x_d (two iterations keep the values tame)
+    cases.append((np.array([[0.9, 0.3], [0.2, 0.1], [-0.8, 0.7]]), [-1.0, 0.0, 0.0, 0.0], 2))
+    cases.append((np.array([[1.6, 0.9]]), [0.9, 0.0, 0.0, 0.0], 3))            # not converged: reproduce it
+    cases.append((rng.uniform(-0.5, 0.5, (4, 2)), _dist(rng), -1))            # ValueError
+    cases.append((rng.uniform(-0.5, 0.5, (4, 2)), _dist(rng), 2.5))           # ValueError
+    return cases
+
+
+def _distort_plain(xy, d):
+    k1, k2, p1, p2, k3 = (list(d) + [0.0])[:5]
+    x, y = xy[:, 0], xy[:, 1]
+    r2 = x * x + y * y
+    L = 1 + k1 * r2 + k2 * r2 ** 2 + k3 * r2 ** 3
+    return np.column_stack([x * L + 2 * p1 * x * y + p2 * (r2 + 2 * x * x),
+                            y * L + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y])
+
+
+def _cases_newton(rng):
+    cases = []
+    for d, lim, n in (([-0.3, 0.1, 0.003, -0.002, 0.01], 0.6, 30),    # moderate
+                      ([0.8, 0.0, 0.0, 0.0], 1.2, 30),                 # strong pincushion: fixed point diverges
+                      ([1.5, 0.0, 0.0, 0.0], 1.0, 20),
+                      ([0.6, 0.2, 0.01, -0.01, 0.0], 1.1, 30),         # strong, with decentring
+                      ([-0.25, 0.05, 0.002, 0.001, 0.0], 0.8, 30)):
+        xy = rng.uniform(-lim, lim, size=(n, 2))
+        cases.append((_distort_plain(xy, d), d))
+    # barrel k1 < 0: distorted radii above 2/3 r* have no preimage (kept 5 % away from the limit)
+    for k1 in (-0.3, -0.45):
+        rd_max = (2.0 / 3.0) / np.sqrt(-3.0 * k1)
+        rad = np.concatenate([rng.uniform(0.0, 0.95, 12), rng.uniform(1.05, 1.6, 12)]) * rd_max
+        ang = rng.uniform(0, 2 * np.pi, 24)
+        cases.append((np.column_stack([rad * np.cos(ang), rad * np.sin(ang)]), [k1, 0.0, 0.0, 0.0, 0.0]))
+    cases.append((np.zeros((2, 2)), [0.3, 0.1, 0.0, 0.0]))                   # already converged at start
+    return cases
+
+
+def _cases_project(rng):
+    cases = []
+    for n in (1, 10, 50):
+        R = _rotation(rng)
+        t = np.array([rng.normal(0, 0.3), rng.normal(0, 0.3), rng.uniform(5, 9)])
+        cases.append((rng.uniform(-1.5, 1.5, size=(n, 3)), R, t, _K(rng), _dist(rng)))
+    cases.append((rng.uniform(-1, 1, (5, 3)), np.eye(3), np.array([0.0, 0.0, 6.0]), _K(rng), _dist(rng)[:4]))
+    cases.append((np.array([[0.0, 0.0, 1.0], [0.0, 0.0, -9.0]]), np.eye(3), np.array([0.0, 0.0, 2.0]),
+                  _K(rng), _dist(rng)))                                          # ValueError: behind
+    return cases
+
+
+def _cases_rac_matrix(rng):
+    cases = []
+    for n in (1, 8, 30):
+        cases.append((rng.normal(size=(n, 3)), rng.uniform(0, 640, (n, 2)), rng.uniform(200, 400, 2)))
+    cases.append((rng.normal(size=(5, 3)), rng.uniform(0, 640, (4, 2)), [320.0, 240.0]))  # ValueError
+    return cases
+
+
+def _cases_solve_rac(rng):
+    cases = []
+    for n in (8, 15, 60):
+        X, R, t = _tsai_scene(rng, n)
+        K = _K(rng)
+        cases.append((X, _project(X, R, t, K, rng.normal(0, 0.2), rng.normal(0, 0.05)), K[:2, 2]))
+    X, R, t = _tsai_scene(rng, 20)
+    X[:, 2] = 0.0
+    K = _K(rng)
+    cases.append((X, _project(X, R, t, K), K[:2, 2]))                           # coplanar: ValueError
+    X, R, t = _tsai_scene(rng, 7)
+    cases.append((X, _project(X, R, t, K), K[:2, 2]))                           # 7 points: ValueError
+    return cases
+
+
+def _cases_tsai(rng):
+    cases = []
+    for n in (8, 25, 60):
+        X, R, t = _tsai_scene(rng, n)
+        K = _K(rng)
+        cases.append((X, _project(X, R, t, K), K[:2, 2]))
+    X, R, t = _tsai_scene(rng, 40)
+    K = _K(rng)
+    cases.append((X, _project(X, R, t, K, -0.2, 0.05), K[:2, 2]))               # distorted: biased but defined
+    X, R, t = _tsai_scene(rng, 20)
+    X[:, 1] = 0.3
+    cases.append((X, _project(X, R, t, K), K[:2, 2]))                           # coplanar: ValueError
+    return cases
+
+
+def _cases_zhang_k(rng):
+    grid = np.array([[0.5 * i - 2.25, 0.5 * j - 1.75, 0.0] for j in range(8) for i in range(10)])
+    cases = []
+    for V in (1, 2, 4):
+        K = _K(rng)
+        poses = [_look_at(rng.normal(size=3) + [0.0, 0.0, -6.0], rng.normal(scale=0.2, size=3)) for _ in range(V)]
+        Rs = np.array([p[0] for p in poses])
+        ts = np.array([p[1] for p in poses])
+        k1, k2 = rng.normal(scale=[0.2, 0.1])
+        obs = np.array([_project(grid, R, t, K, k1, k2) for R, t in poses])
+        if V == 2:
+            obs = obs + rng.normal(scale=0.3, size=obs.shape)
+        cases.append((grid, obs, K, Rs, ts))
+    ring = np.column_stack([np.cos(np.linspace(0, 6, 12)), np.sin(np.linspace(0, 6, 12)), np.zeros(12)])
+    K = _K(rng)
+    R1, t1 = np.eye(3)[None], np.array([[0.0, 0.0, 5.0]])
+    cases.append((ring, _project(ring, R1[0], t1[0], K, 0.1)[None], K, R1, t1))   # one radius: ValueError
+    cases.append((grid, np.zeros((2, 80, 2)), K, np.array([np.eye(3)] * 3), np.zeros((3, 3)) + [0, 0, 5.0]))  # ValueError
+    return cases
+
+
+def _cases_map(rng):
+    cases = []
+    for w, h in ((64, 48), (101, 37), (20, 20)):
+        K = np.array([[rng.uniform(80, 120), rng.normal(0, 1), w / 2 + rng.normal()],
+                      [0.0, rng.uniform(80, 120), h / 2 + rng.normal()], [0.0, 0.0, 1.0]])
+        K_new = np.array([[rng.uniform(70, 110), 0.0, w / 2], [0.0, rng.uniform(70, 110), h / 2], [0.0, 0.0, 1.0]])
+        d = _dist(rng, (0.2, 0.05, 0.003, 0.003, 0.01))
+        cases += [(K, d, (w, h)), (K, d, (w, h), K_new)]
+    cases.append((np.eye(3), [0.1, 0, 0, 0], (0, 10)))                         # ValueError
+    return cases
+
+
+CHECKS = [
+    Check(grade_id="test_distort_normalized", function="distort_normalized", cases=_cases_distort,
+          compare=allclose(rtol=1e-10, atol=1e-12), forbid=FORBID_CV),
+    Check(grade_id="test_distortion_jacobian", function="distortion_jacobian", cases=_cases_jacobian,
+          compare=allclose(rtol=1e-10, atol=1e-12), forbid=FORBID_CV),
+    Check(grade_id="test_undistort_fixed_point", function="undistort_fixed_point", cases=_cases_fixed_point,
+          compare=allclose(rtol=1e-9, atol=1e-11), forbid=FORBID_CV),
+    Check(grade_id="test_undistort_newton", function="undistort_newton", cases=_cases_newton,
+          compare=allclose(rtol=0, atol=1e-9), forbid=FORBID_CV),
+    Check(grade_id="test_project_points", function="project_points", cases=_cases_project,
+          compare=allclose(rtol=1e-10, atol=1e-8), forbid=FORBID_CV),
+    Check(grade_id="test_radial_alignment_matrix", function="radial_alignment_matrix", cases=_cases_rac_matrix,
+          compare=allclose(rtol=1e-10, atol=1e-10)),
+    Check(grade_id="test_solve_radial_alignment", function="solve_radial_alignment", cases=_cases_solve_rac,
+          compare=up_to_sign(atol=1e-7)),
+    Check(grade_id="test_tsai_calibrate", function="tsai_calibrate", cases=_cases_tsai,
+          compare=allclose(rtol=1e-6, atol=1e-6), forbid=("cv2.calibrateCamera",)),
+    Check(grade_id="test_zhang_linear_k", function="zhang_linear_k", cases=_cases_zhang_k,
+          compare=allclose(rtol=1e-7, atol=1e-8), forbid=("cv2.calibrateCamera",)),
+    Check(grade_id="test_undistort_rectify_map", function="undistort_rectify_map", cases=_cases_map,
+          compare=allclose(rtol=0, atol=1e-3), forbid=FORBID_CV),
+]
