@@ -4,7 +4,9 @@ The data layer reads from the local mirror ``../shared/data`` (set before anythi
 camgeo.data) into a throw-away cache, so tests never touch the network nor the user's cache.
 """
 
+import atexit
 import os
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -15,7 +17,9 @@ SHARED_DATA = (REPO.parent / "shared" / "data").resolve()
 
 if not os.environ.get("CAMGEO_DATA_MIRROR"):
     os.environ["CAMGEO_DATA_MIRROR"] = str(SHARED_DATA)
-os.environ.setdefault("CAMGEO_DATA_CACHE", tempfile.mkdtemp(prefix="camgeo-cache-"))
+if not os.environ.get("CAMGEO_DATA_CACHE"):
+    os.environ["CAMGEO_DATA_CACHE"] = tempfile.mkdtemp(prefix="camgeo-cache-")
+    atexit.register(shutil.rmtree, os.environ["CAMGEO_DATA_CACHE"], ignore_errors=True)
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 
