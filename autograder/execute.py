@@ -68,15 +68,14 @@ class Run:
 
 def _make_km(workdir: pathlib.Path, limits: sandbox.Limits, uid: int, binds, files,
              sandboxed: bool, home="/home/student", cwd=None, env=None):
-    run = workdir / "run"
-    run.mkdir(parents=True, exist_ok=True)
+    run = pathlib.Path(tempfile.mkdtemp(prefix="run", dir=workdir))
     kernel_argv = [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}",
                    "--HistoryManager.enabled=False", "--IPKernelApp.trio_loop=False"]
     if sandboxed:
         if os.geteuid() == 0:
             os.chown(run, uid, uid)
         cfg = {"uid": uid, "binds": binds, "rw_binds": [(str(run), str(run))], "files": files,
-               "limits": limits.as_dict(), "argv": kernel_argv, "home": home, "mnt": str(workdir / "mnt"),
+               "limits": limits.as_dict(), "argv": kernel_argv, "home": home, "mnt": str(workdir / ("mnt-" + run.name)),
                "cwd": cwd or home, "env": sandbox.kernel_env(home, env)}
         argv = [sys.executable, "-m", "autograder.launch", json.dumps(cfg), "{connection_file}"]
     else:
@@ -98,6 +97,7 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                           record_timing=False, iopub_timeout=4,
                           resources={"metadata": {"path": str(workdir)}})
     client.output_cap = limits.output_bytes
+    client.shutdown_kernel = "immediate"
     deadline = time.monotonic() + limits.notebook_timeout
     t0 = time.monotonic()
     dead = False
@@ -158,7 +158,11 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                     run.harness_error[gid] = "the kernel was dead before the check could run"
                     continue
                 started = time.monotonic()
-                st = await run_cell(cell, -1, limits.check_timeout)
+                nb.cells.append(cell)
+                try:
+                    st = await run_cell(cell, len(nb.cells) - 1, limits.check_timeout)
+                finally:
+                    nb.cells.pop()
                 text = "".join(o.get("text", "") for o in cell.outputs
                                if o.get("output_type") == "stream" and o.get("name") == "stdout")
                 run.harness[gid] = text

@@ -78,7 +78,8 @@ def judge(check, cases, expected, status, results):
         where = "case %d of %d (%s)" % (i + 1, len(cases), _describe_args(args))
         kind, value, _msg = exp
         if kind == "raise":
-            raised = [n.replace("__main__.", "<notebook>.") for n in got.get("raised", [])]
+            raised = [("<notebook>." + n[len("__main__."):]) if n.startswith("__main__.") else n
+                      for n in got.get("raised", [])]
             if "raised" in got and value in raised:
                 continue
             if "raised" in got:
@@ -261,3 +262,30 @@ def _run(nb, hcells, work, limits, binds, files, spec, skip_after=None):
                          spec.get("sandboxed", True), run, skip_after=skip_after,
                          cwd="/home/student/%s" % spec["chapter"], env=spec.get("kernel_env")))
     return run
+
+
+def run_locally(fn, cases):
+    """Call ``fn`` on each case in this process, results in the harness's format.
+
+    For tests and tools only (``tests/test_checks.py``): student code is never
+    run this way by the grader.
+    """
+    out = []
+    for args in cases:
+        args = wire.loads(wire.dumps(tuple(args)))
+        try:
+            value = fn(*args)
+        except Exception as exc:  # noqa: BLE001
+            out.append({"raised": [_exc_name(c) for c in type(exc).__mro__], "msg": str(exc)[:300]})
+            continue
+        try:
+            out.append({"value": wire.loads(wire.dumps(value))})
+        except wire.WireError as exc:
+            out.append({"unencodable": str(exc)})
+    return out
+
+
+def check_against(check, ref, fn, seed=0):
+    """Judge ``fn`` against the reference on the check's cases for ``seed``: (ok, message)."""
+    _text, cases, expected = expected_results(check, ref, seed)
+    return judge(check, cases, expected, "ok", run_locally(fn, cases))

@@ -29,7 +29,8 @@ import subprocess
 import sys
 import sysconfig
 
-BWRAP = shutil.which("bwrap")
+# AUTOGRADER_BWRAP overrides where bubblewrap is (tests use it to simulate its absence)
+BWRAP = os.environ.get("AUTOGRADER_BWRAP") or shutil.which("bwrap")
 BASE_UID = 61000
 
 
@@ -105,7 +106,7 @@ def available() -> tuple[bool, str]:
     global _AVAILABLE
     if _AVAILABLE is not None:
         return _AVAILABLE
-    if BWRAP is None:
+    if BWRAP is None or not os.access(BWRAP, os.X_OK):
         _AVAILABLE = (False, "bubblewrap (bwrap) is not installed: apt-get install -y bubblewrap")
         return _AVAILABLE
     if os.geteuid() != 0:
