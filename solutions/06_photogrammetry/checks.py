@@ -1,0 +1,291 @@
+"""Trusted checks of chapter 06 (analytical photogrammetry, Levenberg-Marquardt).
+
+One check per autograded test cell. The expected values come from the reference solution;
+the Levenberg-Marquardt and calibration checks also compare the minimum reached with
+MINPACK's (``scipy.optimize.least_squares(method="lm")``), computed here in the grader.
+Cases are seeded random cameras and targets like the notebook's ``random_problem``.
+"""
+import cv2
+import numpy as np
+import scipy.optimize
+
+from autograder.checks import Check, allclose, custom, same_rotation, short
+from camgeo.scenes import look_at, random_points_in_box
+
+NO_SOLVERS = ("scipy.optimize",)
+
+
+# ------------------------------------------------------------------ trusted helpers
+def _problem(rng, n=30, noise=0.5, skew=True):
+    """Random camera xi (11,), points X (n, 3), pixels uv (n, 2): as the notebook's random_problem."""
+    alpha = rng.uniform(600.0, 1200.0)
+    beta = alpha * rng.uniform(0.95, 1.05)
+    gamma = rng.uniform(-2.0, 2.0) if skew else 0.0
+    u0, v0 = rng.uniform(280.0, 360.0), rng.uniform(200.0, 280.0)
+    direction = rng.normal(size=3)
+    direction /= np.linalg.norm(direction)
+    up = np.cross(direction, rng.normal(size=3))
+    R, t = look_at(rng.uniform(2.5, 4.0) * direction, rng.normal(scale=0.05, size=3), up=up)
+    rvec = cv2.Rodrigues(R)[0].ravel()
+    X = random_points_in_box(rng, n, [-0.5] * 3, [0.5] * 3)
+    K0 = np.array([[alpha, 0.0, u0], [0.0, beta, v0], [0.0, 0.0, 1.0]])
+    uv = cv2.projectPoints(X, rvec, t, K0, None)[0].reshape(-1, 2)
+    uv[:, 0] += gamma * (uv[:, 1] - v0) / beta
+    uv += rng.normal(scale=noise, size=uv.shape)
+    return np.r_[alpha, beta, gamma, u0, v0, rvec, t], X, uv
+
+
+def _perturb(rng, xi, scale=1.0):
+    return xi + scale * np.r_[rng.normal(scale=[30, 30, 2, 10, 10]), rng.normal(scale=0.05, size=3),
+                              rng.normal(scale=0.1, size=3)]
+
+
+def _residuals(xi, X, uv):
+    """Predicted minus measured pixels, interleaved; independent of the student's code."""
+    xi = np.asarray(xi, float)
+    K = np.array([[xi[0], xi[2], xi[3]], [0.0, xi[1], xi[4]], [0.0, 0.0, 1.0]])
+    Xc = np.asarray(X, float) @ cv2.Rodrigues(xi[5:8])[0].T + xi[8:11]
+    if np.any(Xc[:, 2] <= 0):
+        raise ValueError("point behind the camera")
+    p = Xc @ K.T
+    return (p[:, :2] / p[:, 2:3] - np.asarray(uv, float)).ravel()
+
+
+def _cost(xi, X, uv):
+    f = _residuals(xi, X, uv)
+    return 0.5 * float(f @ f)
+
+
+def _minpack(xi0, X, uv):
+    return scipy.optimize.least_squares(_residuals, np.asarray(xi0, float), args=(X, uv), method="lm",
+                                        xtol=1e-15, ftol=1e-15, gtol=1e-15)
+
+
+def _as_vector(got, n):
+    g = np.asarray(got, dtype=float)
+    if g.shape != (n,):
+        raise ValueError("expected a vector of shape (%d,), got shape %s" % (n, g.shape))
+    if not np.all(np.isfinite(g)):
+        raise ValueError("got non-finite values")
+    return g
+
+
+# ------------------------------------------------------------------ cases
+def _cases_rodrigues(rng):
+    cases = [(rng.normal(size=3),) for _ in range(6)]
+    axis = rng.normal(size=3)
+    axis /= np.linalg.norm(axis)
+    cases += [(np.zeros(3),), (1e-12 * axis,), ((np.pi - 1e-9) * axis,), (np.pi * axis,), (list(2.5 * axis),)]
+    return cases
+
+
+def _cases_xi(rng):
+    cases = [(_problem(rng)[0],) for _ in range(4)]
+    xi = _problem(rng)[0]
+    xi[5:8] = 0.0
+    cases += [(xi,), (list(_problem(rng)[0]),), (np.zeros(10),)]
+    return cases
+
+
+def _cases_project(rng):
+    cases = []
+    for n in (1, 7, 25):
+        xi, X, _ = _problem(rng, n=n)
+        cases.append((xi, X))
+    xi, X, _ = _problem(rng, n=5)
+    C = -cv2.Rodrigues(xi[5:8])[0].T @ xi[8:]          # the camera centre: depth 0
+    cases.append((xi, np.vstack([X, 2 * C])))          # a point behind the camera
+    return cases
+
+
+def _cases_residuals(rng):
+    return [_problem(rng, n=n) for n in (1, 6, 30)]
+
+
+def _cases_jacobian(rng):
+    cases = [_problem(rng, n=n)[:2] for n in (3, 12)]
+    xi, X, _ = _problem(rng, n=10)
+    xi[5:8] = 0.0
+    xi[8:] = [0.0, 0.0, 4.0]
+    cases.append((xi, X))
+    return cases
+
+
+def _cases_dM(rng):
+    cases = [(_problem(rng)[0],) for _ in range(4)]
+    xi = _problem(rng)[0]
+    xi[5:8] = 0.0
+    cases += [(xi,), (np.zeros(12),)]
+    return cases
+
+
+def _cases_gn(rng):
+    cases = []
+    for n in (8, 30):
+        xi, X, uv = _problem(rng, n=n)
+        cases.append((_perturb(rng, xi, 0.3), X, uv))
+    xi, X, uv = _problem(rng, n=20, noise=0.0)
+    cases.append((xi, X, uv))                           # at the exact solution: h = 0
+    return cases
+
+
+def _cases_lm(rng):
+    cases = []
+    for n in (20, 40):
+        xi, X, uv = _problem(rng, n=n)
+        cases.append((_perturb(rng, xi), X, uv))
+    xi, X, uv = _problem(rng, n=30)
+    cases.append((_perturb(rng, xi), X, uv, 1e-6))      # another tau
+    cases.append((_perturb(rng, xi), X, uv, 1e-3, 1e-8, 1e-12, 0))   # kmax = 0: the start
+    cases.append((_perturb(rng, xi), X, uv, 1e-3, 1e30))             # the gradient test before the loop
+    return cases
+
+
+def _cases_dlt(rng):
+    cases = [_problem(rng, n=n, noise=0.0)[1:] for n in (6, 15, 40)]
+    cases.append(_problem(rng, n=40, noise=0.5)[1:])
+    xi, X, uv = _problem(rng, n=5, noise=0.0)
+    cases.append((X, uv))                               # too few points
+    xi, X, uv = _problem(rng, n=20, noise=0.0)
+    cases.append((np.column_stack([X[:, :2], np.zeros(20)]), uv))      # coplanar
+    return cases
+
+
+def _cases_calibrate(rng):
+    cases = [_problem(rng, n=n)[1:] for n in (25, 50)]
+    xi, X, uv = _problem(rng, n=20)
+    cases.append((np.column_stack([X[:, :2], np.ones(20)]), uv))       # coplanar
+    return cases
+
+
+def _cases_cov(rng):
+    cases = []
+    for n in (8, 40):
+        xi, X, uv = _problem(rng, n=n)
+        cases.append((xi, X, uv))
+    xi, X, uv = _problem(rng, n=5)
+    cases.append((xi, X, uv))                           # 2N = 10 <= 11 parameters
+    return cases
+
+
+# ------------------------------------------------------------------ comparators
+def _numeric_jacobian_close(expected, got, args):
+    e = np.asarray(expected, float)
+    g = np.asarray(got, dtype=float)
+    if g.shape != e.shape:
+        return False, "expected shape %s (2N rows, 11 columns), got %s" % (e.shape, g.shape)
+    scale = np.abs(e).max(axis=0) + 1e-3
+    err = np.abs(g - e) / scale
+    if np.all(np.isfinite(err)) and err.max() <= 1e-5:
+        return True, ""
+    k = int(np.nanargmax(err.max(axis=0))) if np.any(np.isfinite(err)) else 0
+    return False, "column %d differs by %.3g relative to its size (tolerance 1e-5): expected %s, got %s" % (
+        k, float(np.nanmax(err)), short(e[:, k]), short(g[:, k]))
+
+
+def _lm_result(expected, got, args):
+    xi0, X, uv = args[:3]
+    if not isinstance(got, (tuple, list)) or len(got) != 2 or not isinstance(got[1], dict):
+        return False, "return a pair (xi, info) with info a dict; got %s" % short(got)
+    x = _as_vector(got[0], 11)
+    info = got[1]
+    need = {"cost", "mu", "iterations", "stop"}
+    if set(info) != need:
+        return False, "info must have exactly the keys %s, got %s" % (sorted(need), sorted(map(str, info)))
+    cost, mu = np.asarray(info["cost"], float), np.asarray(info["mu"], float)
+    k = int(info["iterations"])
+    if cost.shape != (k + 1,) or mu.shape != (k + 1,):
+        return False, "info['cost'] and info['mu'] need iterations + 1 = %d entries, got %d and %d" % (
+            k + 1, cost.size, mu.size)
+    if not np.isclose(cost[0], _cost(xi0, X, uv), rtol=1e-9):
+        return False, "info['cost'][0] must be F(xi0) = |f|^2 / 2 = %.8g, got %.8g" % (_cost(xi0, X, uv), cost[0])
+    if np.any(np.diff(cost) > 1e-12 * cost[0]):
+        return False, "the cost increased during the iterations: accept a step only if rho > 0"
+    F = _cost(x, X, uv)
+    if not np.isclose(cost[-1], F, rtol=1e-9):
+        return False, "info['cost'][-1] = %.8g is not the cost of the returned xi (%.8g)" % (cost[-1], F)
+    e_x, e_info = expected
+    if e_info["iterations"] == 0:                       # stopped before the first iteration
+        if k != 0 or info["stop"] != e_info["stop"] or not np.allclose(x, e_x, rtol=0, atol=0):
+            return False, "expected no iteration (stop %r) and the start returned unchanged; got %d iterations, stop %r" % (
+                e_info["stop"], k, info["stop"])
+        return True, ""
+    ref = _minpack(xi0, X, uv)
+    if F > ref.cost * (1 + 1e-8):
+        return False, "the cost at your result, %.10g, is above MINPACK's minimum %.10g (stop %r after %d iterations)" % (
+            F, ref.cost, info["stop"], k)
+    if not np.allclose(x, ref.x, rtol=1e-5, atol=1e-6):
+        return False, "the parameters differ from MINPACK's minimum: expected %s, got %s" % (short(ref.x), short(x))
+    if info["stop"] not in ("gradient", "step"):
+        return False, "a converged run should stop on the gradient or step test, got stop %r" % (info["stop"],)
+    return True, ""
+
+
+def _dlt_result(expected, got, args):
+    X, uv = args
+    e = np.asarray(expected, float)
+    g = _as_vector(got, 11)
+    if g[0] <= 0 or g[1] <= 0:
+        return False, "alpha and beta must be positive, got %s" % short(g[:2])
+    try:
+        f_g = _residuals(g, X, uv)
+    except ValueError:
+        return False, "the points are behind the camera %s: fix the sign of M (det of its left 3x3 > 0)" % short(g)
+    rms_e, rms_g = np.sqrt(np.mean(_residuals(e, X, uv) ** 2)), np.sqrt(np.mean(f_g ** 2))
+    if rms_e < 1e-6:                                    # noise-free: the DLT is exact and unique
+        ok = (np.allclose(g[:5], e[:5], rtol=1e-6, atol=1e-5) and np.allclose(g[8:], e[8:], rtol=1e-6, atol=1e-7)
+              and np.allclose(cv2.Rodrigues(g[5:8])[0], cv2.Rodrigues(e[5:8])[0], atol=1e-7))
+        return ok, "" if ok else "noise-free data: expected %s, got %s" % (short(e), short(g))
+    # noisy data: other normalisations give other (equally valid) estimates; ask for a comparable fit
+    if rms_g <= 1.2 * rms_e + 0.05:
+        return True, ""
+    return False, "the DLT estimate reprojects with RMS %.3f px, the reference with %.3f px" % (rms_g, rms_e)
+
+
+def _calibrate_result(expected, got, args):
+    X, uv = args
+    e = np.asarray(expected, float)
+    g = _as_vector(got, 11)
+    F_e, F_g = _cost(e, X, uv), _cost(g, X, uv)
+    if F_g > F_e * (1 + 1e-8):
+        return False, "the cost at your result, %.10g, is above the minimum %.10g" % (F_g, F_e)
+    if not np.allclose(g, e, rtol=1e-5, atol=1e-6):
+        return False, "not the minimum reached from the DLT start: expected %s, got %s" % (short(e), short(g))
+    return True, ""
+
+
+def _covariance_result(expected, got, args):
+    e_cov, e_sigma = expected
+    if not isinstance(got, (tuple, list)) or len(got) != 2:
+        return False, "return a pair (cov, sigma); got %s" % short(got)
+    g_cov = np.asarray(got[0], float)
+    g_sigma = float(np.asarray(got[1], float))
+    if not np.isclose(g_sigma, e_sigma, rtol=1e-9):
+        hint = " (divided by 2N instead of 2N - 11?)" if np.isclose(g_sigma, e_sigma * np.sqrt((len(args[1]) * 2 - 11) / (2 * len(args[1]))), rtol=1e-6) else ""
+        return False, "sigma: expected %.8g, got %.8g%s" % (e_sigma, g_sigma, hint)
+    if g_cov.shape != (11, 11):
+        return False, "cov must be 11x11, got shape %s" % (g_cov.shape,)
+    d = np.sqrt(np.diag(e_cov))
+    err = np.abs(g_cov - e_cov) / np.outer(d, d)       # scale-free: relative to the standard deviations
+    if np.all(np.isfinite(err)) and err.max() <= 1e-6:
+        return True, ""
+    return False, "cov differs from sigma^2 (J^T J)^-1 by %.3g (relative to the standard deviations)" % float(np.nanmax(err))
+
+
+CHECKS = [
+    Check("test_rodrigues", "rodrigues", _cases_rodrigues, same_rotation(atol=1e-10),
+          forbid=("cv2.Rodrigues", "scipy.spatial.transform")),
+    Check("test_projection_matrix", "projection_matrix", _cases_xi, allclose(rtol=1e-10, atol=1e-8)),
+    Check("test_project_params", "project_params", _cases_project, allclose(rtol=1e-10, atol=1e-8)),
+    Check("test_reprojection_residuals", "reprojection_residuals", _cases_residuals, allclose(rtol=1e-10, atol=1e-8)),
+    Check("test_numeric_jacobian", "numeric_jacobian", _cases_jacobian, custom(_numeric_jacobian_close)),
+    # exact derivatives: tight enough that finite differences (errors ~1e-7 on entries ~1e3) fail
+    Check("test_projection_matrix_derivatives", "projection_matrix_derivatives", _cases_dM,
+          allclose(rtol=1e-11, atol=1e-9)),
+    Check("test_analytic_jacobian", "analytic_jacobian", _cases_jacobian, allclose(rtol=1e-11, atol=1e-9)),
+    Check("test_gauss_newton_step", "gauss_newton_step", _cases_gn, allclose(rtol=1e-6, atol=1e-8)),
+    Check("test_levenberg_marquardt", "levenberg_marquardt", _cases_lm, custom(_lm_result), forbid=NO_SOLVERS),
+    Check("test_dlt_initial_guess", "dlt_initial_guess", _cases_dlt, custom(_dlt_result)),
+    Check("test_calibrate", "calibrate", _cases_calibrate, custom(_calibrate_result), forbid=NO_SOLVERS),
+    Check("test_parameter_covariance", "parameter_covariance", _cases_cov, custom(_covariance_result)),
+]
