@@ -26,6 +26,21 @@ def _between(source: str, begin: str, end: str) -> list[str]:
     return lines
 
 
+def _outside_secrets(nb) -> list[str]:
+    """Lines of a source notebook outside every solution and hidden-test region."""
+    lines = []
+    for cell in nb.cells:
+        inside = False
+        for line in cell.source.splitlines():
+            if "BEGIN SOLUTION" in line or "BEGIN HIDDEN TESTS" in line:
+                inside = True
+            elif "END SOLUTION" in line or "END HIDDEN TESTS" in line:
+                inside = False
+            elif not inside:
+                lines.append(line)
+    return lines
+
+
 @pytest.fixture(scope="module")
 def fresh_release(tmp_path_factory):
     """Regenerate every chapter into a temporary release folder with nbgrader."""
@@ -55,10 +70,13 @@ def test_release_carries_no_solution_nor_hidden_test(chapter):
     release = nbformat.read(release_path(chapter), as_version=4)
     release_code = "\n".join(c.source for c in release.cells)
     source = nbformat.read(source_path(chapter), as_version=4)
+    # A secret line that also stands in the source's public text (say `except ValueError:`)
+    # proves nothing; any other secret line found in the release is a leak.
+    public = {line.strip() for line in _outside_secrets(source)}
     for cell in source.cells:
         secret = _between(cell.source, "BEGIN SOLUTION", "END SOLUTION")
         secret += _between(cell.source, "BEGIN HIDDEN TESTS", "END HIDDEN TESTS")
-        leaked = [line for line in secret if line in release_code]
+        leaked = [line for line in secret if line in release_code and line not in public]
         assert not leaked, f"{cell.get('id')}: solution/hidden lines in the release: {leaked[:3]}"
 
 
