@@ -61,6 +61,35 @@ def _minpack(xi0, X, uv):
                                         xtol=1e-15, ftol=1e-15, gtol=1e-15)
 
 
+def _jacobian(xi, X):
+    """Central-difference Jacobian of the residuals (good to ~7 digits: enough for standard deviations)."""
+    xi = np.asarray(xi, float)
+    cols = []
+    for k in range(xi.size):
+        e = np.zeros(xi.size)
+        e[k] = 1e-6 * max(1.0, abs(xi[k]))
+        cols.append((_residuals(xi + e, X, np.zeros((len(X), 2))) - _residuals(xi - e, X, np.zeros((len(X), 2)))) / (2 * e[k]))
+    return np.column_stack(cols)
+
+
+def _std(xi, X, uv):
+    """Standard deviations of the parameters at the minimum xi: sqrt(diag(sigma^2 (J^T J)^-1))."""
+    J, f = _jacobian(xi, X), _residuals(xi, X, uv)
+    sigma2 = f @ f / (J.shape[0] - J.shape[1])
+    return np.sqrt(np.diag(sigma2 * np.linalg.inv(J.T @ J)))
+
+
+def _same_minimum(x, x_ref, X, uv):
+    """Parameters equal to the reference minimum within 1e-3 of their standard deviations."""
+    tol = 1e-3 * _std(x_ref, X, uv) + 1e-9 * np.abs(x_ref)
+    err = np.abs(np.asarray(x, float) - x_ref)
+    if np.all(err <= tol):
+        return True, ""
+    k = int(np.argmax(err / tol))
+    return False, "parameter %d differs from the minimum by %.3g standard deviations (tolerance 1e-3): expected %s, got %s" % (
+        k, float(err[k] / tol[k] * 1e-3), short(x_ref), short(np.asarray(x, float)))
+
+
 def _as_vector(got, n):
     g = np.asarray(got, dtype=float)
     if g.shape != (n,):
@@ -214,8 +243,9 @@ def _lm_result(expected, got, args):
     if F > ref.cost * (1 + 1e-8):
         return False, "the cost at your result, %.10g, is above MINPACK's minimum %.10g (stop %r after %d iterations)" % (
             F, ref.cost, info["stop"], k)
-    if not np.allclose(x, ref.x, rtol=1e-5, atol=1e-6):
-        return False, "the parameters differ from MINPACK's minimum: expected %s, got %s" % (short(ref.x), short(x))
+    ok, msg = _same_minimum(x, ref.x, X, uv)
+    if not ok:
+        return False, "MINPACK's minimum: " + msg
     if info["stop"] not in ("gradient", "step"):
         return False, "a converged run should stop on the gradient or step test, got stop %r" % (info["stop"],)
     return True, ""
@@ -249,9 +279,8 @@ def _calibrate_result(expected, got, args):
     F_e, F_g = _cost(e, X, uv), _cost(g, X, uv)
     if F_g > F_e * (1 + 1e-8):
         return False, "the cost at your result, %.10g, is above the minimum %.10g" % (F_g, F_e)
-    if not np.allclose(g, e, rtol=1e-5, atol=1e-6):
-        return False, "not the minimum reached from the DLT start: expected %s, got %s" % (short(e), short(g))
-    return True, ""
+    ok, msg = _same_minimum(g, e, X, uv)
+    return ok, "" if ok else "not the minimum reached from the DLT start: " + msg
 
 
 def _covariance_result(expected, got, args):
