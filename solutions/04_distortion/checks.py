@@ -10,7 +10,7 @@ coplanar points, inseparable k1/k2, empty image) the student's function must rai
 """
 import numpy as np
 
-from autograder.checks import Check, allclose, up_to_sign
+from autograder.checks import Check, allclose, custom, short, up_to_sign
 
 FORBID_CV = ("cv2.projectPoints", "cv2.undistortPoints", "cv2.initUndistortRectifyMap",
              "cv2.undistort", "cv2.undistortImagePoints", "cv2.calibrateCamera")
@@ -217,6 +217,39 @@ def _cases_map(rng):
     return cases
 
 
+def _tsai_compare(expected, got, args):
+    """R, t_x, t_y and the ratios alpha/beta, gamma/beta are exact even with radial distortion;
+    beta and t_z are exact on distortion-free data and, on distorted data, within 5 % of the
+    reference (the second step is a least-squares fit that ignores distortion)."""
+    if not isinstance(got, (tuple, list)) or len(got) != 3:
+        return False, "expected the tuple (K, R, t), got %s" % short(got)
+    Ke, Re, te = (np.asarray(v, float) for v in expected)
+    try:
+        Kg, Rg, tg = (np.asarray(v, float) for v in got)
+    except (TypeError, ValueError):
+        return False, "K, R, t must be numeric arrays, got %s" % short(got)
+    if Kg.shape != (3, 3) or Rg.shape != (3, 3) or tg.shape != (3,):
+        return False, "expected shapes (3, 3), (3, 3), (3,), got %s, %s, %s" % (Kg.shape, Rg.shape, tg.shape)
+    if not np.all(np.isfinite(Kg)) or not np.all(np.isfinite(Rg)) or not np.all(np.isfinite(tg)):
+        return False, "non-finite values in (K, R, t)"
+    if not np.allclose(Rg, Re, atol=1e-7):
+        return False, "wrong rotation: expected %s, got %s" % (short(Re), short(Rg))
+    if not np.allclose(tg[:2], te[:2], rtol=1e-6, atol=1e-7):
+        return False, "wrong t_x, t_y: expected %s, got %s" % (short(te[:2]), short(tg[:2]))
+    ratios = lambda K: np.array([K[0, 0] / K[1, 1], K[0, 1] / K[1, 1], K[0, 2], K[1, 2], K[1, 0], K[2, 0], K[2, 1], K[2, 2]])
+    if not np.allclose(ratios(Kg), ratios(Ke), rtol=1e-7, atol=1e-9):
+        return False, "wrong aspect/skew ratios or layout of K: expected %s, got %s" % (short(Ke), short(Kg))
+    X, uv = np.asarray(args[0], float), np.asarray(args[1], float)
+    Xc = X @ Re.T + te
+    pinhole = (Xc[:, :2] / Xc[:, 2:3]) @ Ke[:2, :2].T + Ke[:2, 2]
+    exact = np.abs(pinhole - uv).max() < 1e-6
+    rtol = 1e-7 if exact else 5e-2
+    if not (np.isclose(Kg[1, 1], Ke[1, 1], rtol=rtol) and np.isclose(tg[2], te[2], rtol=rtol)):
+        return False, "wrong beta or t_z (second step): expected beta %.6g, t_z %.6g, got %.6g, %.6g" % (
+            Ke[1, 1], te[2], Kg[1, 1], tg[2])
+    return True, ""
+
+
 CHECKS = [
     Check(grade_id="test_distort_normalized", function="distort_normalized", cases=_cases_distort,
           compare=allclose(rtol=1e-10, atol=1e-12), forbid=FORBID_CV),
@@ -233,7 +266,7 @@ CHECKS = [
     Check(grade_id="test_solve_radial_alignment", function="solve_radial_alignment", cases=_cases_solve_rac,
           compare=up_to_sign(atol=1e-7)),
     Check(grade_id="test_tsai_calibrate", function="tsai_calibrate", cases=_cases_tsai,
-          compare=allclose(rtol=1e-6, atol=1e-6), forbid=("cv2.calibrateCamera",)),
+          compare=custom(_tsai_compare), forbid=("cv2.calibrateCamera",)),
     Check(grade_id="test_zhang_linear_k", function="zhang_linear_k", cases=_cases_zhang_k,
           compare=allclose(rtol=1e-7, atol=1e-8), forbid=("cv2.calibrateCamera",)),
     Check(grade_id="test_undistort_rectify_map", function="undistort_rectify_map", cases=_cases_map,
