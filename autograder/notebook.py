@@ -212,14 +212,11 @@ class _Scanner(ast.NodeVisitor):
         for a in node.names:
             if a.asname:
                 self.aliases[a.asname] = a.name
-            self.uses.append((a.name, node.lineno))
 
     def visit_ImportFrom(self, node):
         if node.module and not node.level:
             for a in node.names:
-                full = node.module + "." + a.name
-                self.aliases[a.asname or a.name] = full
-                self.uses.append((full, node.lineno))
+                self.aliases[a.asname or a.name] = node.module + "." + a.name
 
     def visit_Assign(self, node):
         d = self.dotted(node.value)
@@ -260,30 +257,70 @@ class _Scanner(ast.NodeVisitor):
         self.generic_visit(node)
 
 
-def forbidden_hits(nb, author_sources, forbid):
-    """Map forbidden dotted name -> list of 'cell N line L' where student-edited code uses it."""
+def cell_uses(nb):
+    """Per code cell, the dotted names it uses [(name, line)], aliases followed across cells."""
+    aliases = {"np": "numpy", "plt": "matplotlib.pyplot"}
+    out = {}
+    for idx, cell in enumerate(nb.cells):
+        if cell.cell_type != "code":
+            continue
+        try:
+            tree = ast.parse(_strip_magics(cell.source))
+        except SyntaxError:
+            out[idx] = []
+            continue
+        scanner = _Scanner(aliases)
+        scanner.visit(tree)
+        out[idx] = [(_canon(u), line) for u, line in scanner.uses]
+    return out
+
+
+class AuthorCells:
+    """The author's code cells (source and release): exempt from the forbidden-call scan."""
+
+    def __init__(self, *nbs):
+        self.sources = set()
+        self.uses_by_id = {}
+        for nb in nbs:
+            uses = cell_uses(nb)
+            for idx, c in enumerate(nb.cells):
+                if c.cell_type == "code" and not nb_meta(c).get("solution"):
+                    self.sources.add(c.source.strip())
+                    if c.get("id"):
+                        self.uses_by_id.setdefault(c["id"], set()).update(u for u, _ in uses.get(idx, []))
+
+
+def forbidden_hits(nb, authors, forbid):
+    """Map forbidden dotted name -> ['cell N line L', ...] where the student's code uses it.
+
+    Scanned: solution cells and cells the student added or edited.  In an edited
+    author cell (same cell id) only uses the author's version does not have count.
+    Import statements alone are not uses; calls through aliases, from-imports,
+    attribute chains, getattr/importlib/__import__/sys.modules with string literals
+    and exec/eval of string literals are.
+    """
     if not forbid:
         return {}
+    if not isinstance(authors, AuthorCells):
+        a = AuthorCells()
+        a.sources = set(authors)
+        authors = a
     canon = {f: _canon(f) for f in forbid}
-    aliases = {"np": "numpy", "plt": "matplotlib.pyplot"}
+    uses = cell_uses(nb)
     hits = {}
     for idx, cell in enumerate(nb.cells):
         if cell.cell_type != "code":
             continue
         meta = nb_meta(cell)
-        src = _strip_magics(cell.source)
-        try:
-            tree = ast.parse(src)
-        except SyntaxError:
+        if meta.get("solution"):
+            allowed = set()
+        elif meta.get("locked") or meta.get("grade") or cell.source.strip() in authors.sources:
             continue
-        scanner = _Scanner(aliases)
-        scanner.visit(tree)
-        editable = meta.get("solution") or not (meta.get("locked") or meta.get("grade")) and \
-            cell.source.strip() not in author_sources
-        if not editable:
-            continue
-        for used, line in scanner.uses:
-            u = _canon(used)
+        else:
+            allowed = authors.uses_by_id.get(cell.get("id"), set())
+        for u, line in uses.get(idx, []):
+            if u in allowed:
+                continue
             for f, cf in canon.items():
                 if u == cf or u.startswith(cf + "."):
                     hits.setdefault(f, []).append("cell %d line %d" % (idx, line))
@@ -291,13 +328,8 @@ def forbidden_hits(nb, author_sources, forbid):
 
 
 def author_sources(*nbs):
-    """Sources of the author's non-solution code cells (not scanned for forbidden calls)."""
-    out = set()
-    for nb in nbs:
-        for c in nb.cells:
-            if c.cell_type == "code" and not nb_meta(c).get("solution"):
-                out.add(c.source.strip())
-    return out
+    """The author's cells of these notebooks (see :class:`AuthorCells`)."""
+    return AuthorCells(*nbs)
 
 
 def cell_passed(cell):
