@@ -196,8 +196,17 @@ def _compare_so3_log(expected, got, args):
         return True, ""  # at angle pi, r and -r are the same rotation
     if np.linalg.norm(e) < 1e-5:
         return False, ("near angle 0 the result must keep its accuracy (arccos of the trace loses it; "
-                       "use sin(theta) n from R - R^T): expected %s, got %s" % (short(e), short(g)))
-    return False, "expected %s, got %s (max error %.3g)" % (short(e), short(g), np.max(np.abs(g - e)))
+                       "use sin(theta) n from R - R^T): expected %s, got %s" % (_sci(e), _sci(g)))
+    hint = ""
+    if np.linalg.norm(e) > np.pi - 1e-3:
+        hint = " (near angle pi read the axis from the symmetric part R + R^T)"
+    elif np.allclose(g, -e, atol=1e-6):
+        hint = " (the opposite rotation: R and R^T swapped?)"
+    return False, "expected %s, got %s (max error %.3g)%s" % (short(e), short(g), np.max(np.abs(g - e)), hint)
+
+
+def _sci(v):
+    return "[" + ", ".join("%.4e" % x for x in np.ravel(v)) + "]"
 
 
 # ---------------------------------------------------------------------- quaternions
