@@ -1,6 +1,12 @@
 """``python -m autograder grade SUBMISSIONS --out RESULTS [--chapters ...] [--jobs N]``."""
 from __future__ import annotations
 
+import sys
+
+# jsonschema imports the optional rfc3987_syntax (seconds of grammar compilation) for an
+# IRI format checker nbformat never uses; keep this process's start-up fast.
+sys.modules.setdefault("rfc3987_syntax", None)
+
 import argparse
 import concurrent.futures as cf
 import datetime
@@ -11,7 +17,6 @@ import os
 import pathlib
 import secrets
 import shutil
-import sys
 
 from . import gradebook, intake, job, reference, report, sandbox
 

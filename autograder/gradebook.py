@@ -88,7 +88,32 @@ def read_timestamp(sub_dir: pathlib.Path):
 
 
 def generate_feedback(course_dir, db_url, chapter, log):
-    """Run ``nbgrader generate_feedback`` for a chapter (incremental); returns (ok, log text)."""
+    """Run ``nbgrader generate_feedback`` for a chapter (incremental, in this process)."""
+    try:
+        from traitlets.config import Config
+        from traitlets.config.loader import PyFileConfigLoader
+        from nbgrader.apps import NbGraderAPI
+        from nbgrader.coursedir import CourseDirectory
+        cfg = Config()
+        if os.path.exists(os.path.join(course_dir, "nbgrader_config.py")):
+            cfg.merge(PyFileConfigLoader("nbgrader_config.py", path=str(course_dir)).load_config())
+        cfg.CourseDirectory.root = os.path.abspath(course_dir)
+        cfg.CourseDirectory.db_url = db_url
+        coursedir = CourseDirectory(config=cfg)
+        api = NbGraderAPI(coursedir=coursedir, config=cfg)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            res = api.generate_feedback(chapter, force=False)
+        if not res.get("success"):
+            log.append("nbgrader generate_feedback %s reported errors: %s" % (
+                chapter, (res.get("error") or res.get("log") or "")[-500:]))
+        return bool(res.get("success"))
+    except Exception as exc:  # noqa: BLE001 - fall back to the command line
+        log.append("in-process feedback failed (%s); used the nbgrader command" % exc)
+        return _generate_feedback_cli(course_dir, db_url, chapter, log)
+
+
+def _generate_feedback_cli(course_dir, db_url, chapter, log):
     nbgrader = pathlib.Path(sys.executable).parent / "nbgrader"
     cmd = [str(nbgrader) if nbgrader.exists() else "nbgrader", "generate_feedback", chapter,
            "--CourseDirectory.root=%s" % os.path.abspath(course_dir),

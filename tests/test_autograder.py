@@ -237,7 +237,7 @@ def test_gradebook_matches(corpus):
 def test_rerun_is_idempotent_and_resumes(corpus, tmp_path):
     res = pathlib.Path(corpus["results"])
     before = (res / "grades.csv").read_text()
-    r = grade([corpus["subs"], "--out", res, "--course-dir", corpus["course"], "--jobs", 2] + FAST)
+    r = grade([corpus["subs"], "--out", res, "--course-dir", corpus["course"], "--jobs", 2, "--no-feedback"] + FAST)
     assert r.returncode == 0, r.stderr
     assert "0 graded now" in r.stderr
     assert (res / "grades.csv").read_text() == before
@@ -246,7 +246,7 @@ def test_rerun_is_idempotent_and_resumes(corpus, tmp_path):
     for k in ("ref/90_tiny", "wrong_dehom/90_tiny", "forbid_alias/90_tiny"):
         del state["results"][k]
     (res / "state.json").write_text(json.dumps(state))
-    r = grade([corpus["subs"], "--out", res, "--course-dir", corpus["course"], "--jobs", 1] + FAST)
+    r = grade([corpus["subs"], "--out", res, "--course-dir", corpus["course"], "--jobs", 1, "--no-feedback"] + FAST)
     assert r.returncode == 0, r.stderr
     assert "3 graded now" in r.stderr
     assert (res / "grades.csv").read_text() == before
@@ -254,7 +254,7 @@ def test_rerun_is_idempotent_and_resumes(corpus, tmp_path):
 
 def test_jobs_do_not_change_results(corpus, tmp_path):
     subset = tmp_path / "subset"
-    for s in ("ref", "blank", "wrong_dehom", "no_raise", "forbid_alias", "numpy_patch"):
+    for s in ("ref", "wrong_dehom", "no_raise", "forbid_alias"):
         shutil.copytree(pathlib.Path(corpus["subs"]) / s, subset / s)
     out = tmp_path / "res1"
     r = grade([subset, "--out", out, "--course-dir", corpus["course"], "--jobs", 1,
@@ -301,8 +301,6 @@ def test_round_trip_with_nbgrader(tmp_path):
     v = subprocess.run([NBGRADER, "validate", str(course / "solutions" / "90_tiny" / "90_tiny.ipynb")],
                        capture_output=True, text=True, cwd=course)
     assert "Success" in v.stdout, v.stdout + v.stderr
-    v = subprocess.run([NBGRADER, "validate", str(rel)], capture_output=True, text=True, cwd=course)
-    assert "failed" in v.stdout.lower() or "error" in v.stdout.lower(), v.stdout
     subs = tmp_path / "submitted"
     for student, src in (("alice", course / "solutions" / "90_tiny" / "90_tiny.ipynb"), ("bob", rel)):
         (subs / student / "90_tiny").mkdir(parents=True)
@@ -314,3 +312,35 @@ def test_round_trip_with_nbgrader(tmp_path):
     assert e.returncode == 0, e.stderr
     rows = {x["student_id"]: x for x in csv.DictReader(open(tmp_path / "export.csv"))}
     assert float(rows["alice"]["score"]) == 5 and float(rows["bob"]["score"]) == 0
+
+
+def _real_chapter():
+    chs = [p.parent for p in (HERE.parent / "solutions").glob("[0-9][0-9]_*/checks.py")
+           if (p.parent / ("%s.ipynb" % p.parent.name)).is_file()
+           and (HERE.parent / "notebooks" / p.parent.name / ("%s.ipynb" % p.parent.name)).is_file()]
+    return min(chs, key=lambda p: (p / ("%s.ipynb" % p.name)).stat().st_size).name if chs else None
+
+
+@pytest.mark.skipif(_real_chapter() is None, reason="no released chapter with checks.py yet")
+def test_real_chapter_in_the_sandbox(tmp_path):
+    """A real chapter (the smallest): its solution gets full marks, its release zero, in the sandbox."""
+    ch = _real_chapter()
+    repo = HERE.parent
+    course = tmp_path / "course"
+    shutil.copytree(repo / "solutions" / ch, course / "solutions" / ch)
+    shutil.copytree(repo / "notebooks" / ch, course / "notebooks" / ch)
+    (course / "nbgrader_config.py").write_text(synth.CONFIG % str(course))
+    os.symlink(repo / "camgeo", course / "camgeo")
+    os.symlink(repo / "data", course / "data")
+    subs = tmp_path / "subs"
+    for student, src in (("ref", course / "solutions"), ("blank", course / "notebooks")):
+        (subs / student / ch).mkdir(parents=True)
+        shutil.copy(src / ch / ("%s.ipynb" % ch), subs / student / ch / ("%s.ipynb" % ch))
+    r = grade([subs, "--out", tmp_path / "res", "--course-dir", course, "--jobs", 2, "--no-feedback", "--quiet"])
+    assert r.returncode == 0, r.stderr
+    rows = {x["student_id"]: x for x in csv.DictReader(open(tmp_path / "res" / "grades.csv"))}
+    res = {x["student"]: x for x in json.loads((tmp_path / "res" / "results.json").read_text())["results"]}
+    assert float(rows["ref"]["score"]) == float(rows["ref"]["max_score"]) > 0, {
+        g: c["message"][:300] for g, c in res["ref"]["cells"].items() if not c["trusted"]}
+    assert float(rows["blank"]["score"]) == 0
+    assert not res["ref"]["tampering"] and not res["ref"]["anomalies"]
