@@ -188,6 +188,9 @@ def _grade(spec, res):
         home = "/home/student"
         files, fnotes = _files_for(sub_path.parent, sub_path.name, home, chapter)
         res["notes"] += fnotes
+        if not spec.get("sandboxed", True):
+            for src, _dest in files:   # unsandboxed: the kernel's cwd is the scratch folder
+                shutil.copy(src, work / os.path.basename(src))
         binds = [tuple(b) for b in spec["binds"]]
         run_nb = copy.deepcopy(nb)
         run = _run(run_nb, hcells, work, limits, binds, files, spec)

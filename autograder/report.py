@@ -67,6 +67,19 @@ def class_report(results, problems, meta):
             L.append("| %s | %g | %.0f%% (%d/%d) | %.0f%% |" % (
                 g, cells[0]["max_points"] if cells else 0, 100.0 * sum(c["trusted"] for c in cells) / n,
                 sum(c["trusted"] for c in cells), len(cells), 100.0 * sum(bool(c["own_test"]) for c in cells) / n))
+        L += ["", "| student | score | status | flags |", "| --- | --- | --- | --- |"]
+        for r in rs:
+            flags = []
+            if r.get("tampering"):
+                flags.append("suspected tampering")
+            if r.get("anomalies"):
+                flags.append("%d structural edits" % len(r["anomalies"]))
+            if r.get("kernel_died") is not None:
+                flags.append("kernel died")
+            if any(c.get("forbidden") for c in r.get("cells", {}).values()):
+                flags.append("forbidden call")
+            L.append("| %s | %g / %g | %s | %s |" % (r["student"], r["score"], r["max_score"], r["status"],
+                                                   ", ".join(flags)))
         L.append("")
     L += ["## Could not be graded", ""]
     bad = [r for r in results if r["status"] != "graded"]
@@ -76,7 +89,9 @@ def class_report(results, problems, meta):
         L.append("- %s / %s: %s (%s)" % (r["student"], r["chapter"], r["status"], r.get("reason", "")))
     for who, what, why in problems:
         L.append("- %s%s: %s" % (who, " / " + what if what else "", why))
-    L += ["", "## Suspected tampering", ""]
+    L += ["", "## Suspected tampering", "",
+          "Locked cells edited or retagged, or the notebook's own test passed while the trusted check "
+          "failed (a trick that silences tests, or hidden tests weaker than the check): look at these by hand.", ""]
     sus = [r for r in results if r.get("tampering")]
     if not sus:
         L.append("None.")

@@ -77,7 +77,7 @@ def bench_nbclient(subs, ch):
     for nbp in sorted(subs.glob("*/%s/%s.ipynb" % (ch, ch))):
         nb = nbformat.read(str(nbp), as_version=4)
         NotebookClient(nb, timeout=120, allow_errors=True, kernel_name="python3",
-                       resources={"metadata": {"path": str(nbp.parent)}}).execute()
+                       resources={"metadata": {"path": str(nbp.parent)}}).execute(stderr=subprocess.DEVNULL)
     return time.perf_counter() - t0
 
 
@@ -88,7 +88,9 @@ def main():
     ap.add_argument("--json", default=None, help="also write the figures here")
     args = ap.parse_args()
     ch = args.chapter or default_chapter()
-    env = dict(os.environ, MPLBACKEND="Agg", PATH=str(BIN) + os.pathsep + os.environ.get("PATH", ""))
+    # the sandboxed kernels run single-threaded BLAS; give every contender the same
+    env = dict(os.environ, MPLBACKEND="Agg", PATH=str(BIN) + os.pathsep + os.environ.get("PATH", ""),
+               OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
     os.environ.update(env)
     tmp = pathlib.Path(tempfile.mkdtemp(prefix="bench-grading-"))
     try:
