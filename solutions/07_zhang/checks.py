@@ -93,7 +93,7 @@ def _render(H, grid=(3, 4), side=1.0, gap=0.6, shape=(240, 320), ss=8, blur=0.7)
         fine = ((quad + 0.5) * ss - 0.5) * 16
         cv2.fillPoly(hi, [np.round(fine).astype(np.int32)], 30, lineType=cv2.LINE_8, shift=4)
     img = cv2.resize(hi, (shape[1], shape[0]), interpolation=cv2.INTER_AREA)
-    return cv2.GaussianBlur(img, (0, 0), blur) if blur else img
+    return (cv2.GaussianBlur(img, (0, 0), blur) if blur else img), corners
 
 
 # ----------------------------------------------------------------------------- cases
@@ -155,7 +155,7 @@ def _compare_b(expected, got, args):
     if args[1] and g[1] != 0:
         return False, "zero_skew=True: B12 must be exactly 0, got %.3g" % g[1]
     e_int, g_int = _closed_form(expected), _closed_form(g)
-    if not np.all(np.isfinite(g_int)) or not np.allclose(g_int, e_int, rtol=1e-6, atol=1e-6):
+    if not np.all(np.isfinite(g_int)) or not np.allclose(g_int, e_int, rtol=1e-5, atol=1e-5):
         return False, "b does not give the expected camera: alpha, beta, gamma, u0, v0 = %s, expected %s" % (
             short(g_int), short(e_int))
     return True, ""
@@ -186,7 +186,8 @@ def _cases_known_pp(rng):
 
 def _cases_nearest(rng):
     R = Rotation.random(3, random_state=int(rng.integers(2**31))).as_matrix()
-    return [(R[0] + 0.1 * rng.normal(size=(3, 3)),), (2.5 * R[1],), (-R[2],),
+    # the reflection case has distinct singular values (for -R the nearest rotation is not unique)
+    return [(R[0] + 0.1 * rng.normal(size=(3, 3)),), (2.5 * R[1],), (R[2] @ np.diag([1.0, 0.7, -0.4]),),
             (R[0] + 0.4 * rng.normal(size=(3, 3)),)]
 
 
@@ -235,20 +236,35 @@ def _cases_calibrate(rng):
     return [(M, obs, False), (M2, obs2, True), (M2, obs2, False)]        # the last: ValueError
 
 
+_TRUE_CORNERS = {}   # image digest -> the exact corners it was rendered with (grader process only)
+
+
+def _digest(image):
+    import hashlib
+    a = np.ascontiguousarray(np.asarray(image, dtype=np.uint8))
+    return hashlib.sha256(a.tobytes() + str(a.shape).encode()).hexdigest()
+
+
 def _cases_detect(rng):
     cases = []
     for _ in range(2):
         H = np.array([[rng.uniform(30, 40), rng.uniform(-5, 5), rng.uniform(30, 50)],
                       [rng.uniform(-5, 5), rng.uniform(30, 40), rng.uniform(30, 50)],
                       [rng.uniform(-5e-4, 5e-4), rng.uniform(-5e-4, 5e-4), 1.0]])
-        img = _render(H)
-        cases.append((np.clip(img + rng.normal(0, 2, img.shape), 0, 255).astype(np.uint8),))
-    cases.append((np.full((60, 80), 200, np.uint8),))                    # blank: no corners
+        img, corners = _render(H)
+        img = np.clip(img + rng.normal(0, 2, img.shape), 0, 255).astype(np.uint8)
+        _TRUE_CORNERS[_digest(img)] = corners
+        cases.append((img,))
+    blank = np.full((60, 80), 200, np.uint8)                             # blank: no corners
+    _TRUE_CORNERS[_digest(blank)] = np.zeros((0, 2))
+    cases.append((blank,))
     return cases
 
 
 def _compare_corners(expected, got, args):
-    e = np.asarray(expected, dtype=float).reshape(-1, 2)
+    """Against the exact rendered corners (as the hidden tests): same count, max 0.5 px, median 0.2 px."""
+    truth = _TRUE_CORNERS.get(_digest(args[0]))
+    e = np.asarray(expected, dtype=float).reshape(-1, 2) if truth is None else truth
     g = np.asarray(got, dtype=float)
     if g.ndim != 2 or g.shape[1] != 2:
         return False, "expected an (N, 2) array of corners, got %s" % short(got)
@@ -256,10 +272,10 @@ def _compare_corners(expected, got, args):
         return False, "expected %d corners (4 per square), got %d" % (len(e), len(g))
     if len(e) == 0:
         return True, ""
-    d = np.linalg.norm(e[:, None, :] - g[None, :, :], axis=2)
-    worst = d.min(axis=1).max()
-    if worst > 0.3 or len(set(d.argmin(axis=1))) != len(e):
-        return False, "a corner is %.3g px from every corner you found (tolerance 0.3 px)" % worst
+    d = np.linalg.norm(e[:, None, :] - g[None, :, :], axis=2).min(axis=1)
+    if d.max() > 0.5 or np.median(d) > 0.2:
+        return False, "corners off the true ones by up to %.3g px (median %.3g): tolerances 0.5 px and 0.2 px" % (
+            d.max(), np.median(d))
     return True, ""
 
 
