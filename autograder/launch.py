@@ -73,7 +73,8 @@ def main(argv):
         os.setgroups([])
         os.setgid(uid)
         os.setuid(uid)
-    caps.append((resource.RLIMIT_NPROC, lim["nproc"]))
+        # counted per uid: meaningful only for the dedicated sandbox uid
+        caps.append((resource.RLIMIT_NPROC, lim["nproc"]))
     for what, value in caps:
         resource.setrlimit(what, (int(value), int(value)))
     args = bwrap_argv(cfg, fds)
