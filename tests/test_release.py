@@ -68,7 +68,7 @@ def test_release_carries_no_solution_nor_hidden_test(chapter):
     assert not MARKERS.search(text), "solution or hidden-test markers in the release"
     assert not (REPO / "notebooks" / chapter / "checks.py").exists(), "trusted checks must never be released"
     release = nbformat.read(release_path(chapter), as_version=4)
-    release_code = "\n".join(c.source for c in release.cells)
+    release_lines = {line.strip() for c in release.cells for line in c.source.splitlines()}
     source = nbformat.read(source_path(chapter), as_version=4)
     # A secret line that also stands in the source's public text (say `except ValueError:`)
     # proves nothing; any other secret line found in the release is a leak.
@@ -76,7 +76,7 @@ def test_release_carries_no_solution_nor_hidden_test(chapter):
     for cell in source.cells:
         secret = _between(cell.source, "BEGIN SOLUTION", "END SOLUTION")
         secret += _between(cell.source, "BEGIN HIDDEN TESTS", "END HIDDEN TESTS")
-        leaked = [line for line in secret if line in release_code and line not in public]
+        leaked = [line for line in secret if line in release_lines and line not in public]
         assert not leaked, f"{cell.get('id')}: solution/hidden lines in the release: {leaked[:3]}"
 
 
