@@ -21,6 +21,10 @@ if not os.environ.get("CAMGEO_DATA_CACHE"):
     os.environ["CAMGEO_DATA_CACHE"] = tempfile.mkdtemp(prefix="camgeo-cache-")
     atexit.register(shutil.rmtree, os.environ["CAMGEO_DATA_CACHE"], ignore_errors=True)
 os.environ.setdefault("MPLBACKEND", "Agg")
+# Kernels run two at a time on two cores (pytest -n 2): one BLAS thread each avoids the
+# oversubscription that made a thin 280x9 SVD take 1000 times longer on a loaded machine.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 
 def chapters():
