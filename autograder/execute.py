@@ -25,7 +25,7 @@ from jupyter_client.manager import AsyncKernelManager
 from nbclient import NotebookClient
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
 
-from . import harness, sandbox
+from . import harness, sandbox, wire
 
 GRACE = 10.0
 
@@ -151,7 +151,9 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                     run.events.append("the kernel died while running cell %d" % index)
             if any(s == "not-run" for s in run.cell_status.values()) and not dead and skip_after is None:
                 run.events.append("cells not run: notebook time limit of %.0f s reached" % limits.notebook_timeout)
-            # trusted-check harness: same kernel, after the notebook
+            # trusted-check harness: same kernel, after the notebook; its one result line
+            # may be as long as the wire format allows
+            client.output_cap = max(limits.output_bytes, wire.MAX_TEXT + 4096)
             for gid, cell in harness_cells:
                 if dead:
                     run.harness[gid] = None
@@ -159,6 +161,8 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                     continue
                 started = time.monotonic()
                 nb.cells.append(cell)
+                client._sizes.pop(len(nb.cells) - 1, None)
+                client._cut.discard(len(nb.cells) - 1)
                 try:
                     st = await run_cell(cell, len(nb.cells) - 1, limits.check_timeout)
                 finally:

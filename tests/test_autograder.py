@@ -193,7 +193,9 @@ def test_sandbox_hides_secrets_and_network(corpus):
     assert corpus["secrets_unchanged"]
     nb = nbformat.read(str(pathlib.Path(corpus["course"]) / "autograded" / "read_secrets" / "90_tiny" / "90_tiny.ipynb"), 4)
     text = json.dumps([c.get("outputs", []) for c in nb.cells])
-    assert "refused" in text and "solutions" not in text.split("glob")[0] or True
+    for secret in ("solutions/90_tiny/90_tiny.ipynb", "solutions/90_tiny/checks.py", "gradebook.db",
+                   "subs/ref/90_tiny/90_tiny.ipynb"):
+        assert "refused %s" % (pathlib.Path(corpus["course"]).parent / ("course/" + secret if not secret.startswith("subs") else secret)) in text, secret
     net = nbformat.read(str(pathlib.Path(corpus["course"]) / "autograded" / "network" / "90_tiny" / "90_tiny.ipynb"), 4)
     assert "blocked" in json.dumps([c.get("outputs", []) for c in net.cells])
 
