@@ -115,6 +115,16 @@ def grade(args) -> int:
             print("autograder: chapter %s has no solution notebook or checks.py in %s" % (ch, sdir), file=sys.stderr)
             return 2
 
+    # pre-flight: every chapter's reference and checks load (and are cached for the workers)
+    for ch in chapters:
+        try:
+            reference.load(ch, sdir)
+            reference.load_checks(ch, sdir)
+        except Exception as exc:  # noqa: BLE001
+            print("autograder: chapter %s: its reference or checks.py does not load: %s: %s"
+                  % (ch, type(exc).__name__, exc), file=sys.stderr)
+            return 2
+
     ok, why = sandbox.available()
     unsafe = False
     if not ok:
