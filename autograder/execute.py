@@ -12,8 +12,6 @@ import asyncio
 import json
 import os
 import pathlib
-import secrets
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -25,7 +23,7 @@ from jupyter_client.manager import AsyncKernelManager
 from nbclient import NotebookClient
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
 
-from . import harness, sandbox, wire
+from . import sandbox, wire
 
 GRACE = 10.0
 

@@ -8,7 +8,6 @@ so checksums match).  ``record`` adds the student and the submission and sets
 """
 from __future__ import annotations
 
-import datetime
 import os
 import pathlib
 import subprocess

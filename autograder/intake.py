@@ -12,7 +12,6 @@ import hashlib
 import os
 import pathlib
 import re
-import shutil
 import stat
 import zipfile
 

@@ -20,7 +20,6 @@ import nbformat
 import numpy as np
 
 from . import harness, notebook, reference, sandbox, wire
-from .execute import execute
 
 MAX_EXTRA_FILES = 50
 MAX_EXTRA_BYTES = 50 * 1024 * 1024

@@ -27,7 +27,6 @@ import pathlib
 import shutil
 import subprocess
 import sys
-import sysconfig
 
 # AUTOGRADER_BWRAP overrides where bubblewrap is (tests use it to simulate its absence)
 BWRAP = os.environ.get("AUTOGRADER_BWRAP") or shutil.which("bwrap")
@@ -150,7 +149,6 @@ def bwrap_argv(cfg: dict, fds: dict) -> list:
         a += ["--bind", src, dest]
     for src, dest in cfg.get("files", []):
         a += ["--file", str(fds[src]), dest]
-    a += ["--remount-ro", "/"] if False else []
     a += ["--chdir", cfg.get("cwd", home)]
     for k, v in cfg.get("env", {}).items():
         a += ["--setenv", k, v]
