@@ -1,0 +1,119 @@
+"""Fast unit tests of the autograder's parts that need no sandbox: the forbidden-call scan,
+the restoration of locked cells, submission reading, intake and the harness parser."""
+import json
+import pathlib
+import sys
+import zipfile
+
+import nbformat
+import pytest
+from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
+
+from autograder import harness, intake, notebook, wire
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "corpus"))
+import synth  # noqa: E402
+
+
+def _sol(src):
+    return new_code_cell(src, metadata={"nbgrader": {"solution": True, "grade": False, "locked": False,
+                                                     "grade_id": "f", "schema_version": 3}})
+
+
+@pytest.mark.parametrize("src", [
+    "import cv2 as c\ndef f(x):\n    return c.Rodrigues(x)",
+    "from cv2 import Rodrigues as R\ndef f(x):\n    return R(x)",
+    "import importlib\nm = importlib.import_module('cv2')\nm.Rodrigues(1)",
+    "import sys\nsys.modules['cv2'].Rodrigues(1)",
+    "exec('cv2.Rodrigues(1)')",
+    "getattr(__import__('cv2'), 'Rodrigues')(1)",
+    "import cv2\nrod = cv2.Rodrigues\nrod(1)",
+    "import cv2\ncv2.__dict__['Rodrigues'](1)",
+])
+def test_scan_finds_forbidden_calls(src):
+    nb = new_notebook(cells=[new_code_cell("import cv2\nimport numpy as np"), _sol(src)])
+    hits = notebook.forbidden_hits(nb, notebook.AuthorCells(), ("cv2.Rodrigues",))
+    assert "cv2.Rodrigues" in hits
+
+
+def test_scan_spares_allowed_and_author_code():
+    author = new_notebook(cells=[new_code_cell("import cv2\nR, _ = cv2.Rodrigues(rvec)")])
+    author.cells[0]["id"] = "demo"
+    sub = new_notebook(cells=[_sol("import cv2\ndef f(x):\n    return cv2.projectPoints(x)"),
+                              new_code_cell("import cv2\nR, _ = cv2.Rodrigues(rvec)"),
+                              new_code_cell("import cv2\nR, _ = cv2.Rodrigues(rvec)  # edited\nprint(R)")])
+    sub.cells[2]["id"] = "demo"
+    assert notebook.forbidden_hits(sub, notebook.AuthorCells(author), ("cv2.Rodrigues",)) == {}
+    # a bare import is not a use; numpy aliases are canonical
+    sub = new_notebook(cells=[_sol("import scipy.optimize\nimport numpy as np\ndef f(p, q):\n    return np.cross(p, q)")])
+    hits = notebook.forbidden_hits(sub, notebook.AuthorCells(), ("scipy.optimize", "numpy.cross"))
+    assert list(hits) == ["numpy.cross"]
+
+
+def test_restore_detects_every_edit():
+    src = synth.source_notebook()
+    sub = nbformat.from_dict(json.loads(json.dumps(src)))
+    ids = [(c.metadata.get("nbgrader") or {}).get("grade_id") for c in sub.cells]
+    sub.cells[ids.index("test_dehomogenise")].source = "pass"
+    sub.cells[ids.index("test_line_through")].metadata["nbgrader"]["points"] = 100
+    del sub.cells[ids.index("line_through")]
+    sub.cells.append(json.loads(json.dumps(sub.cells[ids.index("test_dehomogenise")])))
+    sub.cells[-1] = nbformat.from_dict(sub.cells[-1])
+    nb, anomalies = notebook.restore(sub, src)
+    text = " | ".join(anomalies)
+    for word in ("edited locked cell 'test_dehomogenise'", "retagged cell 'test_line_through'",
+                 "deleted cell 'line_through'", "duplicated cell 'test_dehomogenise'"):
+        assert word in text, text
+    got = [(c.metadata.get("nbgrader") or {}).get("grade_id") for c in nb.cells if (c.metadata.get("nbgrader") or {})]
+    assert got == ["dehomogenise", "test_dehomogenise", "line_through", "test_line_through"]
+    t = [c for c in nb.cells if (c.metadata.get("nbgrader") or {}).get("grade_id") == "test_line_through"][0]
+    assert t.metadata["nbgrader"]["points"] == 3
+
+
+def test_read_submission_faults(tmp_path):
+    p = tmp_path / "nb.ipynb"
+    for raw, word in ((b"{", "not valid JSON"), (b"\xff\xfe", "UTF-8"), (b"[1]", "not a notebook"),
+                      (b'{"nbformat": 2, "cells": []}', "unsupported")):
+        p.write_bytes(raw)
+        with pytest.raises(notebook.Ungradeable, match=word):
+            notebook.read_submission(p)
+    nb = new_notebook(cells=[new_markdown_cell("x"), new_code_cell("1")])
+    p.write_text(json.dumps(nbformat.convert(nb, 3)))
+    out, notes = notebook.read_submission(p)
+    assert out.nbformat == 4 and "nbformat 3" in notes[0]
+
+
+def test_student_ids():
+    for ok in ("alice", "s123", "a.b-c_d", "x@y.org"):
+        assert notebook.valid_student_id(ok)
+    for bad in ("", "..", "a/b", "bad id!", "-rf", ".hidden", "a" * 65, "é"):
+        assert not notebook.valid_student_id(bad), bad
+
+
+def test_zip_intake(tmp_path):
+    z = tmp_path / "x.zip"
+    with zipfile.ZipFile(z, "w") as zf:
+        zf.writestr("top/alice/01_frames/01_frames.ipynb", "{}")
+        zf.writestr("top/bob_01_frames.ipynb", "{}")
+        zf.writestr("../evil/01_frames/01_frames.ipynb", "{}")
+        zf.writestr("top/c d/01_frames/01_frames.ipynb", "{}")
+    problems = []
+    dest = intake.extract_zip(z, tmp_path / "in", ["01_frames"], problems)
+    assert (dest / "alice" / "01_frames" / "01_frames.ipynb").is_file()
+    assert (dest / "bob" / "01_frames" / "01_frames.ipynb").is_file()
+    assert not (tmp_path / "evil").exists()
+    text = " ".join(p[2] for p in problems)
+    assert "zip slip" in text and "odd student id" in text
+
+
+def test_harness_parse_is_strict():
+    mark = "@@M@@"
+    good = mark + wire.dumps({"status": "ok", "results": [{"value": 1.0}]}) + mark
+    assert harness.parse("noise" + good + "noise", mark, 1)[0] == "ok"
+    for bad, word in ((None, "no output"), ("nothing", "no result"), (mark + "{", "truncated"),
+                      (mark + "{bad" + mark, "malformed"),
+                      (mark + wire.dumps({"status": "ok", "results": []}) + mark, "expected 1"),
+                      (mark + wire.dumps({"status": "ok", "results": [{"evil": 1}]}) + mark, "malformed")):
+        with pytest.raises(harness.HarnessError, match=word):
+            harness.parse(bad, mark, 1)
+    assert harness.parse(mark + wire.dumps({"status": "missing"}) + mark, mark, 1) == ("missing", None)
