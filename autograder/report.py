@@ -21,6 +21,7 @@ def histogram(out: pathlib.Path, results):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
     chapters = sorted({r["chapter"] for r in results})
     fig, axes = plt.subplots(1, max(1, len(chapters)), figsize=(4 * max(1, len(chapters)), 3), squeeze=False)
     for ax, ch in zip(axes[0], chapters):
@@ -31,6 +32,7 @@ def histogram(out: pathlib.Path, results):
         ax.set_title("%s (%d submissions)" % (ch, len(rs)))
         ax.set_xlabel("score (%% of %g points)" % mx)
         ax.set_ylabel("students")
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     if not chapters:
         axes[0][0].set_title("no submissions graded")
     fig.tight_layout()
