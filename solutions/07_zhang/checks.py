@@ -9,7 +9,8 @@ points, too few views, zero skew with 2 views, a fronto-parallel view, indefinit
 handed to the nearest rotation, rotation angles 0 and pi, and a blank image.
 
 The calibration exercises forbid OpenCV's calibration, homography, pose and projection calls and
-scipy's rotations (the grader scans every cell the student edits).
+scipy's rotations (the grader scans the answer cell and the student's cells that define the names it
+uses, transitively; all student cells if the code uses dynamic tricks).
 """
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -279,6 +280,107 @@ def _compare_corners(expected, got, args):
     return True, ""
 
 
+def _ml_params(A, k, Rts, zero_skew):
+    """(alpha, beta, u0, v0, [gamma], k1, k2, then r_i, t_i per view): the refinement's parameters."""
+    A, Rts = np.asarray(A, float), np.asarray(Rts, float)
+    intr = [A[0, 0], A[1, 1], A[0, 2], A[1, 2]] + ([] if zero_skew else [A[0, 1]])
+    poses = [np.r_[Rotation.from_matrix(Rt[:, :3]).as_rotvec(), Rt[:, 3]] for Rt in Rts]
+    return np.concatenate([intr, np.asarray(k, float).ravel()] + poses)
+
+
+def _ml_residuals(p, M, obs, zero_skew):
+    ni = 4 if zero_skew else 5
+    A = np.array([[p[0], 0.0 if zero_skew else p[4], p[2]], [0.0, p[1], p[3]], [0.0, 0.0, 1.0]])
+    ext = p[ni + 2:].reshape(len(obs), 6)
+    return np.concatenate([(_project(A, p[ni:ni + 2], np.column_stack([Rotation.from_rotvec(e[:3]).as_matrix(), e[3:]]), M)
+                            - o).ravel() for e, o in zip(ext, obs)])
+
+
+def _same_ml_minimum(e, g, M, obs, zero_skew, where="result"):
+    """The student's (A, k, Rts) is the reference's minimum of the complete ML functional.
+
+    The minimum lies in a flat valley (alpha, beta, k1, k2 strongly coupled), so a solver that
+    stops a little earlier (MINPACK's own forward-difference Jacobian, for instance) lands 1e-4 px
+    away in alpha with the same cost to 10 digits. We therefore ask for the same cost (relative
+    1e-8) and the same parameters within 1 % of their standard deviations, the first-order
+    sigma^2 (J^T J)^-1 at the reference minimum: far below anything statistically meaningful, far
+    above the spread of correct solvers.
+    """
+    if not isinstance(g, dict) or set(g) < {"A", "k", "Rts"}:
+        return False, "%s: expected a dict with keys 'A', 'k', 'Rts', got %s" % (where, short(g))
+    try:
+        gA, gk, gR = (np.asarray(g[key], dtype=float) for key in ("A", "k", "Rts"))
+    except (TypeError, ValueError):
+        return False, "%s: 'A', 'k' and 'Rts' must be numeric arrays, got %s" % (where, short(g))
+    n = len(obs)
+    if gA.shape != (3, 3) or gk.shape != (2,) or gR.shape != (n, 3, 4):
+        return False, "%s: expected shapes A (3, 3), k (2,), Rts (%d, 3, 4), got %s, %s, %s" % (
+            where, n, gA.shape, gk.shape, gR.shape)
+    if not (np.all(np.isfinite(gA)) and np.all(np.isfinite(gk)) and np.all(np.isfinite(gR))):
+        return False, "%s: got non-finite values" % where
+    if not np.allclose(gA[1:], [[0.0, gA[1, 1], gA[1, 2]], [0.0, 0.0, 1.0]], atol=1e-12):
+        return False, "%s['A'] must have the form [[alpha, gamma, u0], [0, beta, v0], [0, 0, 1]], got %s" % (where, short(gA))
+    if zero_skew and gA[0, 1] != 0:
+        return False, "%s: zero_skew=True keeps gamma exactly 0, got gamma = %.3g" % (where, gA[0, 1])
+    for i, Rt in enumerate(gR):
+        R = Rt[:, :3]
+        if np.max(np.abs(R.T @ R - np.eye(3))) > 1e-8 or np.linalg.det(R) < 0:
+            return False, "%s['Rts'][%d]: the left 3x3 block is not a rotation: %s" % (where, i, short(R))
+    pe = _ml_params(e["A"], e["k"], e["Rts"], zero_skew)
+    pg = _ml_params(gA, gk, gR, zero_skew)
+    fe, fg = _ml_residuals(pe, M, obs, zero_skew), _ml_residuals(pg, M, obs, zero_skew)
+    ce, cg = float(fe @ fe), float(fg @ fg)
+    if not cg <= ce * (1 + 1e-8) + 1e-12:
+        return False, ("%s: the sum of squared pixel distances at your estimate is %.10g, above the minimum %.10g: "
+                       "not converged (xtol=ftol=gtol=1e-12), or a different model (distortion on normalised "
+                       "coordinates, skew, rotation vectors)" % (where, cg, ce))
+    J = np.empty((len(fe), len(pe)))
+    for c in range(len(pe)):
+        h = 1e-6 * max(1.0, abs(pe[c]))
+        d = np.zeros_like(pe)
+        d[c] = h
+        J[:, c] = (_ml_residuals(pe + d, M, obs, zero_skew) - _ml_residuals(pe - d, M, obs, zero_skew)) / (2 * h)
+    sd = np.sqrt(np.diag(np.linalg.inv(J.T @ J)) * ce / (len(fe) - len(pe)))
+    dev = np.abs(pg - pe) / (0.01 * sd + 1e-10 * np.abs(pe) + 1e-12)
+    if np.all(dev <= 1):
+        return True, ""
+    names = ["alpha", "beta", "u0", "v0"] + ([] if zero_skew else ["gamma"]) + ["k1", "k2"]
+    c = int(np.argmax(dev))
+    label = names[c] if c < len(names) else "pose parameter %d of view %d" % ((c - len(names)) % 6, (c - len(names)) // 6)
+    return False, "%s: %s is %.3g, the minimum has %.6g (differs by %.2g standard deviations; tolerance 0.01)" % (
+        where, label, pg[c], pe[c], 0.01 * float(dev[c]))
+
+
+def _compare_refine(expected, got, args):
+    _A0, _k0, _Rts0, M, obs, zero_skew = args
+    if isinstance(got, dict) and set(got) != {"A", "k", "Rts"}:
+        return False, "return a dict with exactly the keys 'A', 'k', 'Rts', got %s" % sorted(map(str, got))
+    return _same_ml_minimum(expected, got, np.asarray(M, float), np.asarray(obs, float), bool(zero_skew))
+
+
+_CALIB_KEYS = ("A_init", "k_init", "rms_init", "A", "k", "Rts", "rms")
+
+
+def _compare_calibrate(expected, got, args):
+    M, obs, zero_skew = np.asarray(args[0], float), np.asarray(args[1], float), bool(args[2])
+    if not isinstance(got, dict) or set(got) != set(_CALIB_KEYS):
+        return False, "return a dict with exactly the keys %s, got %s" % (
+            list(_CALIB_KEYS), sorted(map(str, got)) if isinstance(got, dict) else short(got))
+    # the closed form and the linear distortion estimate are deterministic: compare them directly
+    ok, msg = allclose(rtol=1e-5, atol=1e-5)({key: expected[key] for key in _CALIB_KEYS[:3]},
+                                             {key: got[key] for key in _CALIB_KEYS[:3]})
+    if not ok:
+        return False, msg + " (the closed-form initial values)"
+    ok, msg = _same_ml_minimum(expected, got, M, obs, zero_skew, where="the final estimate")
+    if not ok:
+        return ok, msg
+    r = float(np.asarray(got["rms"], float))
+    if not abs(r - expected["rms"]) <= 1e-6 * expected["rms"]:
+        return False, "result['rms']: expected %.8g (per-point Euclidean RMS of the final estimate), got %.8g" % (
+            expected["rms"], r)
+    return True, ""
+
+
 CHECKS = [
     Check("test_hartley_normalisation", "hartley_normalisation", _cases_hartley, allclose(rtol=1e-9, atol=1e-12)),
     Check("test_homography_dlt", "homography_dlt", _cases_dlt, up_to_scale(atol=1e-8), forbid=NO_CALIBRATION),
@@ -297,9 +399,9 @@ CHECKS = [
     Check("test_radial_distortion_linear", "radial_distortion_linear", _cases_radial, allclose(rtol=1e-7, atol=1e-10),
           forbid=NO_CALIBRATION),
     Check("test_reprojection_rms", "reprojection_rms", _cases_rms, allclose(rtol=1e-9, atol=1e-12), forbid=NO_CALIBRATION),
-    Check("test_refine_calibration", "refine_calibration", _cases_refine, allclose(rtol=1e-5, atol=1e-5),
+    Check("test_refine_calibration", "refine_calibration", _cases_refine, custom(_compare_refine),
           forbid=NO_CALIBRATION),
-    Check("test_calibrate_zhang", "calibrate_zhang", _cases_calibrate, allclose(rtol=1e-5, atol=1e-5),
+    Check("test_calibrate_zhang", "calibrate_zhang", _cases_calibrate, custom(_compare_calibrate),
           forbid=NO_CALIBRATION),
     Check("test_detect_square_corners", "detect_square_corners", _cases_detect, custom(_compare_corners),
           forbid=("cv2.findChessboardCorners", "cv2.findChessboardCornersSB")),
