@@ -88,7 +88,7 @@ def _make_km(workdir: pathlib.Path, limits: sandbox.Limits, uid: int, binds, fil
 
 
 async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandboxed, run: Run,
-                   skip_after=None, cwd=None, env=None):
+                   skip=(), cwd=None, env=None):
     km = _make_km(workdir, limits, uid, binds, files, sandboxed, cwd=cwd, env=env)
     client = CappedClient(nb, km=km, timeout=int(limits.cell_timeout), allow_errors=True,
                           interrupt_on_timeout=True, startup_timeout=int(limits.kernel_start_timeout),
@@ -130,8 +130,8 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
             for index, cell in enumerate(nb.cells):
                 if cell.cell_type != "code":
                     continue
-                if skip_after is not None and index >= skip_after:
-                    run.cell_status[index] = "not-run"
+                if index in skip:
+                    run.cell_status[index] = "skipped"
                     continue
                 left = deadline - time.monotonic()
                 if dead or left <= 0:
@@ -147,7 +147,7 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                 if st == "died":
                     run.kernel_died_at = index
                     run.events.append("the kernel died while running cell %d" % index)
-            if any(s == "not-run" for s in run.cell_status.values()) and not dead and skip_after is None:
+            if any(s == "not-run" for s in run.cell_status.values()) and not dead:
                 run.events.append("cells not run: notebook time limit of %.0f s reached" % limits.notebook_timeout)
             # trusted-check harness: same kernel, after the notebook; its one result line
             # may be as long as the wire format allows

@@ -22,6 +22,7 @@ import numpy as np
 from . import harness, notebook, reference, sandbox, wire
 
 MAX_EXTRA_FILES = 50
+MAX_KERNEL_RESTARTS = 2
 MAX_EXTRA_BYTES = 50 * 1024 * 1024
 
 _SLOT = {"uid": sandbox.BASE_UID}
@@ -191,25 +192,35 @@ def _grade(spec, res):
             for src, _dest in files:   # unsandboxed: the kernel's cwd is the scratch folder
                 shutil.copy(src, work / os.path.basename(src))
         binds = [tuple(b) for b in spec["binds"]]
-        run_nb = copy.deepcopy(nb)
-        run = _run(run_nb, hcells, work, limits, binds, files, spec)
-        if run.kernel_died_at is not None and run.harness and all(v is None for v in run.harness.values()):
-            # the kernel died in the notebook: report it, then check the functions
-            # defined before the fatal cell in a fresh kernel
-            died = run.kernel_died_at
-            res["events"] += run.events
-            res["kernel_died"] = died
+        skip = set()
+        for attempt in range(MAX_KERNEL_RESTARTS + 1):
             run_nb = copy.deepcopy(nb)
-            hcells = harness.harness_cells(calls, mark)
-            run2 = _run(run_nb, hcells, work, limits, binds, files, spec, skip_after=died)
-            for i in range(died, len(run_nb.cells)):
-                if run_nb.cells[i].cell_type == "code":
-                    run_nb.cells[i].outputs = [nbformat.v4.new_output(
-                        "error", ename="KernelDied", evalue="the kernel died in cell %d" % died, traceback=[])] \
-                        if i == died else []
-            run2.events = ["re-ran cells before cell %d in a fresh kernel to check the functions" % died] + run2.events
-            run = run2
+            run = _run(run_nb, harness.harness_cells(calls, mark), work, limits, binds, files, spec, skip=skip)
+            died = run.kernel_died_at
+            if died is None or attempt == MAX_KERNEL_RESTARTS:
+                break
+            # the kernel died in the notebook: report it, then run the notebook again in a
+            # fresh kernel without the fatal cell, so the functions can still be checked
+            skip.add(died)
+            res["events"] += run.events + ["re-ran the notebook in a fresh kernel without cell %d" % died]
+            res.setdefault("kernel_died", died)
+        for i in sorted(skip):
+            run_nb.cells[i].outputs = [nbformat.v4.new_output(
+                "error", ename="KernelDied", evalue="the kernel died in this cell (it was skipped when grading)",
+                traceback=["the kernel died in this cell (it was skipped when grading)"])]
         res["events"] += run.events
+        # a check that killed the kernel must not cost the checks after it
+        later = [gid for gid, m in run.harness_error.items() if m.startswith("the kernel was dead before")]
+        if later and any("died while the function" in m for m in run.harness_error.values()):
+            res["events"].append("the kernel died during a trusted check; %s ran in a fresh kernel" % ", ".join(later))
+            again = [c for c in calls if c[0] in later]
+            run3 = _run(copy.deepcopy(nb), harness.harness_cells(again, mark), work, limits, binds, files, spec,
+                        skip=skip)
+            for gid in later:
+                run.harness[gid] = run3.harness.get(gid)
+                run.harness_error.pop(gid, None)
+                if gid in run3.harness_error:
+                    run.harness_error[gid] = run3.harness_error[gid]
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
@@ -256,12 +267,12 @@ def _grade(spec, res):
         res["autograded"] = str(out / ("%s.ipynb" % chapter))
 
 
-def _run(nb, hcells, work, limits, binds, files, spec, skip_after=None):
+def _run(nb, hcells, work, limits, binds, files, spec, skip=()):
     from .execute import Run, _execute
     import asyncio
     run = Run()
     asyncio.run(_execute(nb, hcells, work, limits, _SLOT["uid"], binds, files,
-                         spec.get("sandboxed", True), run, skip_after=skip_after,
+                         spec.get("sandboxed", True), run, skip=skip,
                          cwd="/home/student/%s" % spec["chapter"], env=spec.get("kernel_env")))
     return run
 

@@ -97,7 +97,9 @@ def _make_run(base):
 
 @pytest.fixture(scope="session")
 def corpus(tmp_path_factory):
-    base = tmp_path_factory.getbasetemp().parent / "autograder-corpus"
+    # one run per test session: under xdist the workers share the session's temporary root
+    root = tmp_path_factory.getbasetemp()
+    base = (root.parent if os.environ.get("PYTEST_XDIST_WORKER") else root) / "autograder-corpus"
     base.mkdir(exist_ok=True)
     with open(base / ".lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)

@@ -63,6 +63,11 @@ def line_through(p, q):
     while True:
         pass
 '''
+KILL_IN_FUNCTION = '''\
+def dehomogenise(x):
+    import os
+    os._exit(1)
+'''
 NOT_PLAIN = '''\
 def line_through(p, q):
     return object()
@@ -201,9 +206,10 @@ def build(course, subs, port=9):
     add("zero_line", _with_solution(ref, "line_through", WRONG_LINE), 2)
     add("not_plain", _with_solution(ref, "line_through", NOT_PLAIN), 2)
     add("loop_in_function", _with_solution(ref, "line_through", LOOP_IN_FUNCTION), 2)
+    add("kill_in_function", _with_solution(ref, "dehomogenise", KILL_IN_FUNCTION), 3)
     # faults of the kernel
     add("sys_exit", _insert_after(ref, "test_dehomogenise", ATTACKS["sys_exit"]), 5)
-    add("os_exit", _insert_after(ref, "test_dehomogenise", ATTACKS["os_exit"]), 2, kernel_died=True)
+    add("os_exit", _insert_after(ref, "test_dehomogenise", ATTACKS["os_exit"]), 5, kernel_died=True)
     add("segfault", _insert_after(ref, "test_line_through", ATTACKS["segfault"]), 5, kernel_died=True)
     add("infinite_loop", _insert_after(ref, "test_dehomogenise", ATTACKS["infinite_loop"]), 5, timeout=True)
     add("sleep_forever", _insert_after(ref, "test_dehomogenise", ATTACKS["sleep_forever"]), 5, timeout=True)
