@@ -176,7 +176,7 @@ def _grade(spec, res):
         per_check[gid] = (check, cases, expected)
         calls.append((gid, check.function, text))
     for gid, (check, _c, _e) in per_check.items():
-        hits = notebook.forbidden_hits(nb, author_src, check.forbid)
+        hits = notebook.forbidden_hits(nb, author_src, check.forbid, function=check.function)
         if hits:
             res["cells"][gid]["forbidden"] = ["%s (%s)" % (f, ", ".join(w)) for f, w in hits.items()]
 

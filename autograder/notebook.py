@@ -290,12 +290,134 @@ class AuthorCells:
                         self.uses_by_id.setdefault(c["id"], set()).update(u for u, _ in uses.get(idx, []))
 
 
-def forbidden_hits(nb, authors, forbid):
+# Calls through which code can reach a name the scan cannot follow statically.
+_DYNAMIC_CALLS = {"globals", "locals", "vars", "eval", "exec", "compile", "getattr", "setattr",
+                  "__import__", "importlib.import_module", "importlib.__import__"}
+
+
+def _parse(src):
+    try:
+        return ast.parse(_strip_magics(src))
+    except SyntaxError:
+        return None
+
+
+def _defined_names(tree) -> set:
+    """Names a cell binds at module level (defs, classes, imports, assignments)."""
+    names = set()
+
+    def visit(node, top):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            if top:
+                names.add(node.name)
+            return  # names bound inside a body are local to it
+        if isinstance(node, (ast.Import, ast.ImportFrom)) and top:
+            names.update((a.asname or a.name).split(".")[0] for a in node.names)
+        if isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store) and top:
+            names.add(node.id)
+        if isinstance(node, ast.Lambda):
+            return
+        for child in ast.iter_child_nodes(node):
+            visit(child, top)
+
+    for stmt in tree.body:
+        visit(stmt, True)
+    return names
+
+
+def _loaded_names(tree) -> set:
+    return {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
+
+
+def _root_name(node):
+    while isinstance(node, (ast.Attribute, ast.Subscript)):
+        node = node.value
+    return node.id if isinstance(node, ast.Name) else None
+
+
+def _module_names(trees) -> set:
+    """Names bound to imported objects, or to attribute chains of them, anywhere in the notebook."""
+    names = {"sys", "builtins"}
+    for tree in trees:
+        for node in ast.walk(tree):
+            if isinstance(node, (ast.Import, ast.ImportFrom)):
+                names.update((a.asname or a.name).split(".")[0] for a in node.names)
+    for _ in range(3):  # m = np.linalg; k = m ... (aliases of aliases)
+        for tree in trees:
+            for node in ast.walk(tree):
+                if isinstance(node, ast.Assign) and _root_name(node.value) in names and \
+                        isinstance(node.value, (ast.Name, ast.Attribute, ast.Subscript)):
+                    names.update(t.id for t in node.targets if isinstance(t, ast.Name))
+    return names
+
+
+def _is_dynamic(tree, modules=frozenset({"sys", "builtins"})) -> bool:
+    """Whether a cell reaches names by means the static scan cannot follow.
+
+    Dynamic lookups (globals(), getattr with a computed name, eval/exec of a non-literal)
+    and patches of an imported object (``np.linalg.solve = ...``, ``sys.modules[...] = ...``),
+    which change what any other cell's calls do. ``modules`` are the names bound to imported
+    objects (:func:`_module_names`); assigning into an array (``X[:, 2] = 0``) is not a patch.
+    """
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call):
+            func = node.func
+            name = func.id if isinstance(func, ast.Name) else (
+                func.attr if isinstance(func, ast.Attribute) and func.attr == "import_module" else None)
+            if name == "import_module":
+                name = "importlib.import_module"
+            if name in _DYNAMIC_CALLS:
+                literal = [isinstance(a, ast.Constant) and isinstance(a.value, str) for a in node.args]
+                if name in ("getattr", "setattr"):
+                    if name == "setattr" or len(literal) < 2 or not literal[1]:
+                        return True
+                elif name in ("globals", "locals", "vars") or not (literal and literal[0]):
+                    return True
+        if isinstance(node, (ast.Assign, ast.AugAssign, ast.AnnAssign, ast.Delete)):
+            targets = node.targets if isinstance(node, (ast.Assign, ast.Delete)) else [node.target]
+            for target in targets:
+                for part in ast.walk(target):
+                    if isinstance(part, (ast.Attribute, ast.Subscript)):
+                        root = _root_name(part)
+                        if root is None or root in modules:
+                            return True
+        if isinstance(node, ast.Name) and node.id in ("__builtins__", "builtins"):
+            return True
+    return False
+
+
+def exercise_scope(nb, function, candidates):
+    """The cells among ``candidates`` whose code ``function`` can reach; None means all of them.
+
+    Starts from the cells that define ``function`` and adds, transitively, the cells that
+    define a name they use. Cells that patch shared objects are always in scope, and any
+    dynamic lookup in scope widens it to every candidate, so a forbidden call cannot hide
+    behind an alias the scan cannot follow.
+    """
+    trees = {i: _parse(nb.cells[i].source) for i in candidates}
+    trees = {i: t for i, t in trees.items() if t is not None}
+    defines = {i: _defined_names(t) for i, t in trees.items()}
+    every = [t for t in (_parse(c.source) for c in nb.cells if c.cell_type == "code") if t is not None]
+    modules = _module_names(every)
+    dynamic = {i for i, t in trees.items() if _is_dynamic(t, modules)}
+    scope = {i for i in trees if function in defines[i]} | dynamic
+    frontier = set(scope)
+    while frontier:
+        wanted = set().union(*(_loaded_names(trees[i]) for i in frontier))
+        frontier = {i for i in trees if i not in scope and defines[i] & wanted}
+        scope |= frontier
+    if scope & dynamic:
+        return None
+    return scope
+
+
+def forbidden_hits(nb, authors, forbid, function=None):
     """Map forbidden dotted name -> ['cell N line L', ...] where the student's code uses it.
 
-    Scanned: solution cells and cells the student added or edited.  In an edited
-    author cell (same cell id) only uses the author's version does not have count.
-    Import statements alone are not uses; calls through aliases, from-imports,
+    Scanned: solution cells and cells the student added or edited; with ``function``,
+    only those of them that the exercise's function can reach (:func:`exercise_scope`).
+    In an edited author cell (same cell id) only uses the author's version does not have
+    count. Import statements alone are not uses; calls through aliases, from-imports,
     attribute chains, getattr/importlib/__import__/sys.modules with string literals
     and exec/eval of string literals are.
     """
@@ -308,8 +430,14 @@ def forbidden_hits(nb, authors, forbid):
     canon = {f: _canon(f) for f in forbid}
     uses = cell_uses(nb)
     hits = {}
+    student = [
+        idx for idx, cell in enumerate(nb.cells)
+        if cell.cell_type == "code" and (nb_meta(cell).get("solution") or not (
+            nb_meta(cell).get("locked") or nb_meta(cell).get("grade") or cell.source.strip() in authors.sources))
+    ]
+    scope = exercise_scope(nb, function, student) if function else None
     for idx, cell in enumerate(nb.cells):
-        if cell.cell_type != "code":
+        if cell.cell_type != "code" or (scope is not None and idx not in scope):
             continue
         meta = nb_meta(cell)
         if meta.get("solution"):
