@@ -9,8 +9,8 @@ points, too few views, zero skew with 2 views, a fronto-parallel view, indefinit
 handed to the nearest rotation, rotation angles 0 and pi, and a blank image.
 
 The calibration exercises forbid OpenCV's calibration, homography, pose and projection calls and
-scipy's rotations (the grader scans the answer cell and the student's cells that define the names it
-uses, transitively; all student cells if the code uses dynamic tricks).
+scipy's rotations (the grader scans the answer cell and, transitively, the student's cells defining
+the names it uses; see CONTRIBUTING.md).
 """
 import numpy as np
 from scipy.spatial.transform import Rotation
