@@ -175,8 +175,17 @@ def _canon(name: str) -> str:
     return name
 
 
-def _strip_magics(src):
-    return "\n".join("" if l.lstrip().startswith(("%", "!")) else l for l in src.splitlines())
+# IPython magics and shell escapes (%time, %%capture, !ls), not Python's % and != operators on
+# a continuation line, which must be kept.
+_MAGIC_LINE = re.compile(r"^\s*(%{1,2}[A-Za-z_]|![A-Za-z_./~$])")
+
+
+def strip_magics(src):
+    """The cell's source with magic and shell lines blanked (line numbers are kept)."""
+    return "\n".join("" if _MAGIC_LINE.match(l) else l for l in src.splitlines())
+
+
+_strip_magics = strip_magics
 
 
 class _Scanner(ast.NodeVisitor):

@@ -17,6 +17,8 @@ import types
 
 import nbformat
 
+from .notebook import strip_magics
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 __all__ = ["load", "load_checks", "solutions_dir", "reference_cells"]
@@ -60,8 +62,7 @@ def load(chapter: str, solutions_dir=None, fresh: bool = False) -> types.ModuleT
     mod.__file__ = str(path)
     for i, src in enumerate(reference_cells(nb)):
         # IPython magics/shell escapes have no meaning in a reference module.
-        lines = [l for l in src.splitlines() if not l.lstrip().startswith(("%", "!"))]
-        code = compile("\n".join(lines), "%s[ref cell %d]" % (path.name, i), "exec")
+        code = compile(strip_magics(src), "%s[ref cell %d]" % (path.name, i), "exec")
         exec(code, mod.__dict__)
     _CACHE[key] = mod
     return mod

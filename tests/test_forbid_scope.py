@@ -77,3 +77,10 @@ def test_alias_through_a_module_variable_is_followed():
         _answer("invert_rigid", "def invert_rigid(T):\n    return lin.inv(T)"),
     ]
     assert "numpy.linalg.inv" in _hits(cells, "invert_rigid")
+
+
+def test_only_real_magics_are_stripped():
+    src = "%matplotlib inline\n!ls -l\nx = (7\n     % 3)\ny = (x\n     != 1)\n%%time"
+    kept = notebook.strip_magics(src).split("\n")
+    assert kept[0] == "" and kept[1] == "" and kept[-1] == ""
+    assert "% 3)" in kept[3] and "!= 1)" in kept[5], "operators on continuation lines must survive"
