@@ -26,8 +26,11 @@ $(BIN)/.installed: environment.txt pyproject.toml
 
 venv: $(BIN)/.installed
 
+# Jupyter refuses to run as root without --allow-root (containers, cloud shells).
+LAB_ARGS ?= $(if $(filter 0,$(shell id -u)),--allow-root,)
+
 lab: venv
-	$(BIN)/jupyter lab --ServerApp.root_dir=notebooks
+	$(BIN)/jupyter lab --ServerApp.root_dir=notebooks $(LAB_ARGS)
 
 # The autograder's sandbox is bubblewrap (Debian package); install it when we may.
 sandbox-tools:
