@@ -7,6 +7,7 @@ which the reference raises ``ValueError`` (the student's function must raise the
 import numpy as np
 
 from autograder.checks import Check, allclose, custom, up_to_sign
+from camgeo.scenes import random_rotation
 
 ACCURATE = allclose(rtol=1e-9, atol=1e-12)
 FITTED = allclose(rtol=1e-7, atol=1e-8)   # least-squares answers: tolerant to lstsq vs normal equations
@@ -16,18 +17,9 @@ CV2_ESTIMATORS = ("cv2.estimateAffine2D", "cv2.estimateAffinePartial2D", "cv2.ge
 
 
 # ----------------------------------------------------------------- helpers (case generators only)
-def _rotation(rng):
-    q = rng.normal(size=4)
-    w, x, y, z = q / np.linalg.norm(q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-
-
 def _rigid(rng, scale=3.0):
     T = np.eye(4)
-    T[:3, :3] = _rotation(rng)
+    T[:3, :3] = random_rotation(rng)
     T[:3, 3] = rng.normal(scale=scale, size=3)
     return T
 
@@ -112,10 +104,10 @@ def _cases_point_plane_distance(rng):
 
 # ----------------------------------------------------------------- section 2
 def _cases_make_rigid(rng):
-    cases = [(_rotation(rng), rng.normal(size=3)) for _ in range(5)]
+    cases = [(random_rotation(rng), rng.normal(size=3)) for _ in range(5)]
     cases.append((np.eye(3), np.zeros(3)))
-    cases.append((_rotation(rng) @ np.diag([1.0, -1.0, 1.0]), rng.normal(size=3)))   # reflection: raises
-    cases.append((1.5 * _rotation(rng), rng.normal(size=3)))                        # scaling: raises
+    cases.append((random_rotation(rng) @ np.diag([1.0, -1.0, 1.0]), rng.normal(size=3)))   # reflection: raises
+    cases.append((1.5 * random_rotation(rng), rng.normal(size=3)))                        # scaling: raises
     return cases
 
 

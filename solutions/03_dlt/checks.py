@@ -11,6 +11,7 @@ import functools
 import numpy as np
 
 from autograder.checks import Check, allclose, custom, equal, up_to_scale
+from camgeo.scenes import random_rotation
 
 EXACT = allclose(rtol=1e-9, atol=1e-9)
 DECOMPOSED = allclose(rtol=1e-7, atol=1e-7)
@@ -20,15 +21,6 @@ HOMOGRAPHY_ESTIMATORS = ("cv2.findHomography", "cv2.getPerspectiveTransform")
 
 
 # ----------------------------------------------------------------- helpers (case generators only)
-def _rotation(rng):
-    q = rng.normal(size=4)
-    w, x, y, z = q / np.linalg.norm(q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-
-
 def _look_at(eye, target):
     """World-to-camera R, t of a camera at eye whose +z points at target, with a deterministic roll."""
     f = np.asarray(target, float) - eye
@@ -102,7 +94,7 @@ def _cubic_case(rng):
     """
     P, X = (a.copy() for a in _cubic_base())
     T = np.eye(4)
-    T[:3, :3] = rng.uniform(0.1, 10.0) * _rotation(rng)
+    T[:3, :3] = rng.uniform(0.1, 10.0) * random_rotation(rng)
     T[:3, 3] = rng.normal(scale=5.0, size=3)
     a = rng.uniform(-np.pi, np.pi)
     S = np.array([[np.cos(a), -np.sin(a), rng.uniform(-500, 500)], [np.sin(a), np.cos(a), rng.uniform(-500, 500)],
