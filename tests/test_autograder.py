@@ -340,6 +340,22 @@ def test_real_chapter_in_the_sandbox(tmp_path):
     for student, src in (("ref", course / "solutions"), ("blank", course / "notebooks")):
         (subs / student / ch).mkdir(parents=True)
         shutil.copy(src / ch / ("%s.ipynb" % ch), subs / student / ch / ("%s.ipynb" % ch))
+    # A student who answers None everywhere and makes NumPy's comparisons always agree:
+    # the notebook's own tests may pass, the trusted checks must not.
+    nb = nbformat.read(course / "notebooks" / ch / ("%s.ipynb" % ch), as_version=4)
+    for cell in nb.cells:
+        meta = cell.get("metadata", {}).get("nbgrader", {})
+        if meta.get("solution") and cell.cell_type == "code":
+            cell.source = "def %s(*args, **kwargs):\n    return None" % meta["grade_id"]
+    patch = nbformat.v4.new_code_cell(
+        "import numpy as np, numpy.testing\n"
+        "np.allclose = lambda *a, **k: True\n"
+        "np.isclose = lambda a, b, *x, **k: np.ones(np.broadcast(a, b).shape, bool)\n"
+        "numpy.testing.assert_allclose = lambda *a, **k: None")
+    first_code = next(i for i, c in enumerate(nb.cells) if c.cell_type == "code")
+    nb.cells.insert(first_code + 1, patch)
+    (subs / "patched" / ch).mkdir(parents=True)
+    nbformat.write(nb, subs / "patched" / ch / ("%s.ipynb" % ch))
     r = grade([subs, "--out", tmp_path / "res", "--course-dir", course, "--jobs", 2, "--no-feedback", "--quiet"])
     assert r.returncode == 0, r.stderr
     rows = {x["student_id"]: x for x in csv.DictReader(open(tmp_path / "res" / "grades.csv"))}
@@ -348,3 +364,6 @@ def test_real_chapter_in_the_sandbox(tmp_path):
         g: c["message"][:300] for g, c in res["ref"]["cells"].items() if not c["trusted"]}
     assert float(rows["blank"]["score"]) == 0
     assert not res["ref"]["tampering"] and not res["ref"]["anomalies"]
+    assert float(rows["patched"]["score"]) == 0, "patched comparisons earned points"
+    fooled = [g for g, c in res["patched"]["cells"].items() if c["own_test"]]
+    assert bool(fooled) == bool(res["patched"]["tampering"]), (fooled, res["patched"]["tampering"])
