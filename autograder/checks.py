@@ -16,8 +16,26 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-__all__ = ["Check", "allclose", "up_to_scale", "up_to_sign", "same_rotation",
+__all__ = ["Check", "Contract", "allclose", "up_to_scale", "up_to_sign", "same_rotation",
            "equal", "custom", "short"]
+
+
+@dataclasses.dataclass(frozen=True)
+class Contract:
+    """One sentence of an exercise's docstring and the fixed case that holds the student to it.
+
+    sentence: the contract as the docstring states it (a shape, an error and when it is raised,
+              a tolerance, a convention, an accepted input), quoted or closely paraphrased.
+    args:     the positional arguments (plain data) of the case, the same in every grading run,
+              so that the verdict on this sentence cannot depend on the run's seed.
+    """
+    sentence: str
+    args: tuple
+
+    def __post_init__(self):
+        if not isinstance(self.sentence, str) or not self.sentence.strip():
+            raise ValueError("Contract.sentence must be a non-empty string")
+        object.__setattr__(self, "args", tuple(self.args))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -29,12 +47,19 @@ class Check:
     cases:    ``rng -> list of argument tuples`` of plain data.
     compare:  a comparator from this module.
     forbid:   dotted names the student's code must not use, e.g. ``"cv2.Rodrigues"``.
+    contracts: the check's contract table, :class:`Contract` cases drawn in every run before
+              the random ones (see :meth:`draw`).
     """
     grade_id: str
     function: str
     cases: Callable[[np.random.Generator], Sequence[tuple]]
     compare: Callable[[Any, Any, tuple], tuple]
     forbid: Sequence[str] = ()
+    contracts: Sequence[Contract] = ()
+
+    def draw(self, rng: np.random.Generator) -> list:
+        """Every case of one grading run: the fixed contract cases, then ``cases(rng)``."""
+        return [c.args for c in self.contracts] + [tuple(c) for c in self.cases(rng)]
 
     def __post_init__(self):
         if not isinstance(self.grade_id, str) or not self.grade_id:
@@ -46,6 +71,9 @@ class Check:
         if isinstance(self.forbid, str):
             object.__setattr__(self, "forbid", (self.forbid,))
         object.__setattr__(self, "forbid", tuple(self.forbid))
+        object.__setattr__(self, "contracts", tuple(self.contracts))
+        if not all(isinstance(c, Contract) for c in self.contracts):
+            raise ValueError("Check.contracts must hold autograder.checks.Contract objects")
 
 
 # ----------------------------------------------------------------- messages

@@ -47,7 +47,7 @@ def _exc_name(t):
 def expected_results(check, ref, seed):
     """(cases wire text, list of expected outcomes) for one check and seed."""
     rng = np.random.default_rng(seed)
-    cases = [tuple(c) for c in check.cases(rng)]
+    cases = check.draw(rng)
     text = wire.dumps(cases)
     fn = getattr(ref, check.function, None)
     if fn is None:
