@@ -17,7 +17,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 __all__ = ["Check", "Contract", "allclose", "up_to_scale", "up_to_sign", "same_rotation",
-           "equal", "custom", "short"]
+           "equal", "custom", "symbolic", "short"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -347,6 +347,29 @@ def equal():
             return False, "result: expected a bool (%r), got %s %s" % (bool(expected), _type(got), short(got))
         return _walk(expected, got, leaf)
     compare.__name__ = "equal()"
+    return compare
+
+
+def symbolic(symbols, functions=(), assumptions=None):
+    """A derivation: the student's sympy expression or matrix equals the reference's.
+
+    symbols:     the names the exercise tells students to use (``("theta", "t_x")``); they are
+                 real unless ``assumptions`` says otherwise, e.g. ``{"f": {"positive": True}}``.
+    functions:   names of undefined functions the answer may contain (``sympy.Function``).
+    The decision is made by :func:`autograder.symbolic.compare` in the grader's process, from
+    the answer's expression tree (never by evaluating text); see that module for how.
+    """
+    names = (symbols,) if isinstance(symbols, str) else tuple(symbols)
+    fnames = (functions,) if isinstance(functions, str) else tuple(functions)
+    assumptions = dict(assumptions or {})
+
+    def compare(expected, got, args):
+        import sympy as sp
+
+        from . import symbolic as sym
+        table = {n: sp.Symbol(n, **assumptions.get(n, {"real": True})) for n in names}
+        funcs = {n: sp.Function(n) for n in fnames}
+        return sym.compare(expected, got, table, funcs)
     return compare
 
 

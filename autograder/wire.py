@@ -8,6 +8,10 @@ base64 of their raw bytes with a whitelisted dtype and an explicit shape.
 Supported values: None, bool, int, float (NaN/inf included), complex, str,
 numpy arrays of bool/int/uint/float/complex dtype, numpy scalars (sent as the
 matching Python number), and lists, tuples and dicts (str or int keys) of them.
+A sympy expression or matrix (a derivation's answer) travels as its expression
+tree of plain data, never as code; it decodes to a :class:`Symbolic` holding
+nested tuples, which only ``autograder.symbolic`` turns back into sympy objects,
+through a whitelist of constructors (no eval, sympify or parse_expr).
 
 ``decode`` is strict: it enforces caps on the text size, nesting depth, number
 of nodes and array sizes, and rejects anything it does not know.
@@ -27,6 +31,62 @@ MAX_ARRAY_BYTES = 8 * 1024 * 1024
 
 class WireError(ValueError):
     """Raised when a value cannot be encoded or a text is not valid wire data."""
+
+
+class Symbolic:
+    """A decoded sympy expression tree: nested tuples of plain data (see ``_sym_tree``).
+
+    ``("Symbol", name)``, ``("Integer", n)``, ``("Rational", p, q)``, ``("Float", x)``,
+    ``("Const", name)``, ``("Apply", head, (args...))``, ``("Undef", name, (args...))`` and
+    ``("Matrix", rows, cols, (entries...))``.
+    """
+    __slots__ = ("tree",)
+
+    def __init__(self, tree):
+        self.tree = tree
+
+    def __eq__(self, other):
+        return isinstance(other, Symbolic) and other.tree == self.tree
+
+    def __hash__(self):
+        return hash(self.tree)
+
+    def __repr__(self):
+        return "Symbolic(%r)" % (self.tree,)
+
+
+_SYM_CONSTANTS = ("Pi", "Exp1", "ImaginaryUnit", "EulerGamma", "Infinity", "NegativeInfinity",
+                  "ComplexInfinity", "NaN")
+
+
+def _is_sympy(obj):
+    mod = getattr(type(obj), "__module__", "") or ""
+    return mod == "sympy" or mod.startswith("sympy.") or (
+        "AppliedUndef" in [c.__name__ for c in type(obj).__mro__])
+
+
+def _sym_node(e, depth):
+    if depth > MAX_DEPTH * 4:
+        raise WireError("sympy expression nested too deeply")
+    names = [c.__name__ for c in type(e).__mro__]
+    if getattr(e, "is_Matrix", False):
+        rows, cols = e.shape
+        return {"t": "sm", "r": int(rows), "c": int(cols),
+                "v": [_sym_node(x, depth + 1) for x in list(e)]}
+    if getattr(e, "is_Symbol", False):
+        return {"t": "ss", "v": str(e.name)}
+    if getattr(e, "is_Integer", False):
+        return {"t": "si", "v": str(int(e))}
+    if getattr(e, "is_Rational", False):
+        return {"t": "sq", "p": str(int(e.p)), "q": str(int(e.q))}
+    if getattr(e, "is_Float", False):
+        return {"t": "sf", "v": float(e).hex()}
+    if type(e).__name__ in _SYM_CONSTANTS:
+        return {"t": "sc", "v": type(e).__name__}
+    args = [_sym_node(x, depth + 1) for x in e.args]
+    if "AppliedUndef" in names:
+        return {"t": "su", "f": str(type(e).__name__), "a": args}
+    return {"t": "se", "f": type(e).__name__, "a": args}
 
 
 def encode(obj, _depth=0):
@@ -64,6 +124,8 @@ def encode(obj, _depth=0):
             items.append([k if isinstance(k, str) else {"t": "i", "v": str(int(k))},
                           encode(v, _depth + 1)])
         return {"t": "d", "v": items}
+    if _is_sympy(obj):
+        return _sym_node(obj, _depth)
     raise WireError("a value of type %s is not plain data" % type(obj).__name__)
 
 
@@ -91,6 +153,8 @@ class _Decoder:
         if not isinstance(node, dict) or not isinstance(node.get("t"), str):
             raise WireError("malformed value")
         t = node["t"]
+        if t in ("ss", "si", "sq", "sf", "sc", "se", "su", "sm"):
+            return Symbolic(self._sym(node, depth))
         try:
             if t == "i":
                 if set(node) != {"t", "v"} or not isinstance(node["v"], str) or len(node["v"]) > 400:
@@ -152,6 +216,63 @@ class _Decoder:
         except (TypeError, ValueError, KeyError, OverflowError) as exc:
             raise WireError("malformed value (%s)" % exc) from None
         raise WireError("unknown tag %r" % t)
+
+
+def _sym_decode(self, node, depth):
+    """The nested-tuple tree of a sympy node; strict like every other tag."""
+    self.nodes += 1
+    if self.nodes > MAX_NODES:
+        raise WireError("too many values")
+    if depth > MAX_DEPTH * 4 or not isinstance(node, dict):
+        raise WireError("malformed sympy expression")
+    t = node.get("t")
+
+    def text(key, cap):
+        v = node.get(key)
+        if not isinstance(v, str) or len(v) > cap:
+            raise WireError("malformed sympy expression")
+        return v
+
+    def children(key):
+        v = node.get(key)
+        if not isinstance(v, list):
+            raise WireError("malformed sympy expression")
+        return tuple(self._sym(x, depth + 1) for x in v)
+
+    try:
+        if t == "ss" and set(node) == {"t", "v"}:
+            return ("Symbol", text("v", 200))
+        if t == "si" and set(node) == {"t", "v"}:
+            return ("Integer", int(text("v", 400)))
+        if t == "sq" and set(node) == {"t", "p", "q"}:
+            q = int(text("q", 400))
+            if q <= 0:
+                raise WireError("malformed rational")
+            return ("Rational", int(text("p", 400)), q)
+        if t == "sf" and set(node) == {"t", "v"}:
+            return ("Float", float.fromhex(text("v", 40)))
+        if t == "sc" and set(node) == {"t", "v"} and node["v"] in _SYM_CONSTANTS:
+            return ("Const", node["v"])
+        if t == "se" and set(node) == {"t", "f", "a"}:
+            return ("Apply", text("f", 60), children("a"))
+        if t == "su" and set(node) == {"t", "f", "a"}:
+            return ("Undef", text("f", 200), children("a"))
+        if t == "sm" and set(node) == {"t", "r", "c", "v"}:
+            r, c = node["r"], node["c"]
+            if not all(isinstance(n, int) and not isinstance(n, bool) and 0 <= n <= 1000 for n in (r, c)):
+                raise WireError("malformed sympy matrix")
+            entries = children("v")
+            if len(entries) != r * c or any(e[0] == "Matrix" for e in entries):
+                raise WireError("malformed sympy matrix")
+            return ("Matrix", r, c, entries)
+    except (TypeError, ValueError, OverflowError) as exc:
+        if isinstance(exc, WireError):
+            raise
+        raise WireError("malformed sympy expression (%s)" % exc) from None
+    raise WireError("malformed sympy expression")
+
+
+_Decoder._sym = _sym_decode
 
 
 def loads(text, max_text=MAX_TEXT):
