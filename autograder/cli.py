@@ -73,6 +73,10 @@ def build_parser():
     g.add_argument("--memory-mb", type=int, default=None)
     g.add_argument("--cpu-seconds", type=int, default=None)
     g.add_argument("--quiet", action="store_true", help="no progress bar")
+    g.add_argument("--scheduler", default=None,
+                   help="grade on an existing Dask cluster at this address (tcp://HOST:PORT)")
+    g.add_argument("--cluster", choices=("local",), default=None,
+                   help="grade on a local Dask cluster of --jobs workers")
     return p
 
 
@@ -212,8 +216,18 @@ def grade(args) -> int:
             bar = tqdm(total=len(specs), unit="nb", desc="grading", file=sys.stderr)
         except ImportError:
             bar = None
+    def crashed(spec, exc):
+        return {"student": spec["student"], "chapter": spec["chapter"], "status": "error",
+                "reason": "worker crashed: %s" % exc, "cells": {}, "score": 0.0,
+                "max_score": 0.0, "anomalies": [], "events": [], "notes": [], "tampering": [],
+                "sha256": spec["sha256"]}
+
     try:
-        if args.jobs <= 1 or len(specs) <= 1:
+        if (args.scheduler or args.cluster) and specs:
+            from . import distributed
+            distributed.run(specs, done, scheduler=args.scheduler, n_workers=max(1, args.jobs),
+                            progress=(lambda: bar.update(1)) if bar else None, crashed=crashed)
+        elif args.jobs <= 1 or len(specs) <= 1:
             job.set_slot(0)
             for spec in specs:
                 done(job.grade_one(spec))
@@ -231,10 +245,7 @@ def grade(args) -> int:
                     try:
                         res = fut.result()
                     except Exception as exc:  # noqa: BLE001  - a worker crash
-                        res = {"student": spec["student"], "chapter": spec["chapter"], "status": "error",
-                               "reason": "worker crashed: %s" % exc, "cells": {}, "score": 0.0,
-                               "max_score": 0.0, "anomalies": [], "events": [], "notes": [], "tampering": [],
-                               "sha256": spec["sha256"]}
+                        res = crashed(spec, exc)
                     done(res)
                     bar and bar.update(1)
     except KeyboardInterrupt:
