@@ -304,6 +304,12 @@ CONTRACTS = {
         Contract("ValueError if the last axis of a does not have length 4", (np.ones(3), _b4)),
         Contract("ValueError if the last axis of b does not have length 4", (_a4, np.ones(3))),
         Contract("ValueError if the last axis of b does not have length 4 (batch)", (np.ones((2, 4)), np.ones((2, 5)))),
+        Contract("ValueError if the last axis of b does not have length 4, even where it would broadcast (b of shape (1,))",
+                 (_a4, np.array([2.0]))),
+        Contract("ValueError if the last axis of b does not have length 4, even where it would broadcast (b of shape (3, 1))",
+                 (np.ones((3, 4)), np.ones((3, 1)))),
+        Contract("ValueError if the last axis of a does not have length 4, even where it would broadcast (a of shape (3, 1))",
+                 (np.ones((3, 1)), np.ones((3, 4)))),
     ],
     "direction_moment": [
         Contract("d = -(D3, D5, D6), m = (D4, -D2, D1) for one line (6,)", (np.arange(1.0, 7.0),)),
