@@ -370,6 +370,10 @@ CONTRACTS = {
         Contract("0 for intersecting lines", (_wedge(E4[3], E4[0] + E4[3])[0], _wedge(E4[3], np.ones(4))[0])),
         Contract("ValueError if L2 is at infinity (zero direction)", (_wedge(E4[3], E4[0] + E4[3])[0], E6[3])),
         Contract("ValueError if L1 is at infinity (zero direction)", (E6[0], _wedge(E4[3], E4[0] + E4[3])[0])),
+        Contract("ValueError if L1 is at infinity: |d| = 1e-12 |m| <= tol |m| (not exactly zero)",
+                 (E6[0] + 1e-12 * E6[2], _wedge(E4[3], E4[0] + E4[3])[0])),
+        Contract("ValueError if L2 is at infinity: |d| = 1e-12 |m| <= tol |m| (not exactly zero)",
+                 (_wedge(E4[3], E4[0] + E4[3])[0], E6[3] + 1e-12 * E6[5])),
         Contract("ValueError if an input is zero", (np.zeros(6), _wedge(E4[3], E4[0] + E4[3])[0])),
     ],
     "line_projection_matrix": [

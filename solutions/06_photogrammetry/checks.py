@@ -373,6 +373,7 @@ def _start_around(xi, turn, f=650.0):
 
 _LM_TURNED = _start_around(_XI_LM, 1.0)                 # two rejections in a row early on
 _LM_BEHIND = _start_around(_XI_LM, 0.7)                 # with tau = 1e-6: trial points behind the camera
+_LM_RESET = _start_around(_XI_LM, 0.7, f=400.0)         # rejections, acceptances, a rejection: nu is reset to 2
 
 # The DLT: noise-free and noisy targets, a plane, a plane plus one point, and the same next to the
 # stated 1e-8 (the leave-one-out ratio s_4 / s_1 is ~2.4 times the thickness eps given to the plane).
@@ -395,6 +396,17 @@ def _scaled(case, s):
 _DLT_INSIDE = _plane_plus_one(1e-8)                     # leave-one-out s_4 ~ 2.4e-8 s_1 > 1e-8 s_1
 _DLT_OUTSIDE = _plane_plus_one(3e-9, noise=0.5)         # s_4 ~ 7e-9 s_1 <= 1e-8 s_1, noisy pixels
 _X_FLAT = np.column_stack([_X_D[:, :2], np.full(20, 0.2)])
+
+
+def _twisted_cubic_through_centre(n=12):
+    """Points C + s u + s^2 v + s^3 w on a twisted cubic through the camera centre C (chapter 03)."""
+    C = -cv2.Rodrigues(_XI_D[5:8])[0].T @ _XI_D[8:]
+    u, v, w = -C / 2.0, np.array([0.2, -0.3, 0.1]), np.array([-0.05, 0.1, 0.15])
+    s = np.linspace(0.6, 1.4, n)
+    return C + np.outer(s, u) + np.outer(s**2, v) + np.outer(s**3, w)
+
+
+_X_CUBIC = _twisted_cubic_through_centre()
 _X_COV, _UV_COV = _fixed_problem(6006, n=6)[1:]
 
 CONTRACTS = {
@@ -406,6 +418,8 @@ CONTRACTS = {
         Contract("at the switch 1e-8 itself, to 1e-12", (1e-8 * _AXIS,)),
         Contract("equal to cv2.Rodrigues to 1e-12 at angle 1e-6", (1e-6 * _AXIS,)),
         Contract("equal to cv2.Rodrigues to 1e-12 at angle 1e-4", (1e-4 * _AXIS,)),
+        Contract("equal to cv2.Rodrigues to 1e-12 at angle 5e-4 (a series used up to here would be off by ~2e-11)", (5e-4 * _AXIS,)),
+        Contract("equal to cv2.Rodrigues to 1e-12 at angle 5e-3", (5e-3 * _AXIS,)),
         Contract("equal to cv2.Rodrigues to 1e-12 at angle pi", (np.pi * _AXIS,)),
         Contract("active rotation, radians: a quarter turn about +z", (np.array([0.0, 0.0, np.pi / 2]),)),
         Contract("accepts exactly 3 numbers as a (3, 1) column", (np.array([[0.3], [-1.1], [0.7]]),)),
@@ -459,6 +473,8 @@ CONTRACTS = {
                  "nu *= 2) and the costs, then MINPACK's minimum", (_LM_TURNED, _X_LM, _UV_LM)),
         Contract("a trial point behind the camera has F = +inf and is rejected (tau = 1e-6)",
                  (_LM_BEHIND, _X_LM, _UV_LM, 1e-6)),
+        Contract("nu = 2 again after an accepted step: a rejection after rejections and acceptances multiplies mu by 2",
+                 (_LM_RESET, _X_LM, _UV_LM)),
         Contract("kmax caps the iterations: 5 iterations of Algorithm 3.16, stop 'kmax'",
                  (_LM_TURNED, _X_LM, _UV_LM, 1e-3, 1e-8, 1e-12, 5)),
         Contract("kmax = 0 returns the start, with cost F(xi0) and mu0 = tau max diag(J^T J)",
@@ -478,6 +494,8 @@ CONTRACTS = {
                  (_X_FLAT, _pixels(_XI_D, _X_FLAT))),
         Contract("ValueError for coplanar points with noisy pixels (the plane's null vectors survive noise, <= 1e-8)",
                  (_X_FLAT, _pixels(_XI_D, _X_FLAT) + np.random.default_rng(6063).normal(scale=0.5, size=(20, 2)))),
+        Contract("ValueError if more than one singular value <= 1e-8 times the largest: a twisted cubic through the centre",
+                 (_X_CUBIC, _pixels(_XI_D, _X_CUBIC))),
         Contract("ValueError if all points but one lie on a plane (s_4 <= 1e-8 s_1 for the others), noisy pixels",
                  _plane_plus_one(0.0, noise=0.5)),
         Contract("no error when the others have s_4 ~ 2.4e-8 s_1, just above 1e-8 s_1", _DLT_INSIDE),
