@@ -6,6 +6,12 @@ image lines, M~) are compared up to scale and sign, the camera M of ``recover_ca
 (its docstring fixes the norm and the sign). Where the reference raises ``ValueError`` (a line
 in the plane, coincident planes, a line through the optical centre, a degenerate set of lines,
 ...) the student's function must raise it too.
+
+``CONTRACTS`` is the contract table of every check: one fixed case per sentence of the docstring
+that states a contract, drawn in every grading run before the random cases, with cases just inside
+and just outside every stated threshold (is_plucker's and are_coplanar's relative 1e-9,
+estimate_line_matrix's s_17 < 1e-10 s_1, recover_camera's 1e-10), also at scales 1e-3 and 1e3.
+Every branch of the reference is reached (tests/test_check_coverage.py); no UNREACHED_BRANCHES.
 """
 import itertools
 

@@ -4,6 +4,13 @@ One check per autograded test cell. The expected values come from the reference 
 the Levenberg-Marquardt and calibration checks also compare the minimum reached with
 MINPACK's (``scipy.optimize.least_squares(method="lm")``), computed here in the grader.
 Cases are seeded random cameras and targets like the notebook's ``random_problem``.
+
+``CONTRACTS`` is the contract table of every check: fixed cases drawn in every grading run before
+the random ones, one per docstring sentence that states a contract (Rodrigues at 0, 1e-12, either
+side of its 1e-8 switch, 1e-6, 1e-4, pi; depths between 0 and 1; the DLT's 1e-8 ratios just inside
+and outside, at scales 1e-3 and 1e3). Levenberg-Marquardt is graded on Algorithm 3.16's damping and
+cost sequences, not only on the minimum it reaches (a wrong gain ratio reaches it too).
+Every branch of the reference is reached (tests/test_check_coverage.py); no UNREACHED_BRANCHES.
 """
 import cv2
 import numpy as np
