@@ -10,12 +10,13 @@ No scipy rotation (or cv2.Rodrigues) is allowed in the student's answers of this
 each check of a parameterisation exercise forbids the library calls that would answer it
 (the static scan covers every answer cell of the notebook).
 """
+import dataclasses
 import math
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from autograder.checks import Check, allclose, custom, equal, same_rotation, short
+from autograder.checks import Check, Contract, allclose, custom, equal, same_rotation, short
 
 # Library calls that would answer an exercise of this chapter.
 NO_ROTATION_LIBRARY = ("scipy.spatial.transform",)
@@ -304,6 +305,238 @@ def _cases_se3_exp(rng):
     return cases
 
 
+
+# ------------------------------------------------------------------ contract tables
+# Fixed cases, drawn in every grading run before the random ones: one per sentence of the
+# docstrings that states a contract, and a case on each side of every stated threshold.
+def _unit_fixed(v):
+    v = np.asarray(v, float)
+    return v / np.linalg.norm(v)
+
+
+_AXIS = _unit_fixed([2.0, -1.0, 2.0])
+_R_FIXED = _rotvec_matrix([0.3, -1.2, 0.5])
+_R_ROUNDED = np.round(_rotvec_matrix([0.0, 1.0, 0.7]), 6)     # |R^T R - I| = 1.4e-6: between 1e-6 and 1e-5
+assert 1e-6 < np.max(np.abs(_R_ROUNDED.T @ _R_ROUNDED - np.eye(3))) < 1e-5
+_EXACT_DEV = np.diag([1.0, 1.0, 1.0 + 2.0**-20])             # |R^T R - I| = 2^-19 + 2^-40, exactly
+
+
+def _quat_fixed(angle, axis):
+    axis = _unit_fixed(axis)
+    return np.array([math.cos(angle / 2), *(math.sin(angle / 2) * axis)])
+
+
+def _qmul(p, q):
+    pw, pv, qw, qv = p[0], np.asarray(p[1:]), q[0], np.asarray(q[1:])
+    return np.array([pw * qw - pv @ qv, *(pw * qv + qw * pv + np.cross(pv, qv))])
+
+
+_Q0 = _quat_fixed(1.1, [0.3, -0.5, 0.8])
+_T_GRID = np.array([0.0, 0.2, 0.5, 0.9, 1.0])
+
+CONTRACTS = {
+    "elementary_rotation": [
+        Contract("active rotation about 'z', counter-clockwise: Rz(pi/2) e_x = e_y", ("z", np.pi / 2)),
+        Contract("active rotation about 'x': Rx(pi/2) e_y = e_z", ("x", np.pi / 2)),
+        Contract("active rotation about 'y' (sign pattern of Ry): Ry(pi/2) e_z = e_x", ("y", np.pi / 2)),
+        Contract("angle in radians, any value (beyond 2 pi)", ("y", 7.5)),
+        Contract("a negative angle turns clockwise", ("x", -0.4)),
+        Contract("Raises ValueError if axis is not 'x', 'y' or 'z'", ("w", 0.3)),
+        Contract("Raises ValueError for an upper-case axis name (only 'x', 'y', 'z')", ("Z", 0.3)),
+    ],
+    "is_rotation": [
+        Contract("True for a rotation matrix", (_R_FIXED,)),
+        Contract("True for a cyclic permutation (a rotation)", (np.eye(3)[[1, 2, 0]],)),
+        Contract("False for a reflection (det < 0)", (_R_FIXED @ np.diag([1.0, 1.0, -1.0]),)),
+        Contract("False for -I (det = -1)", (-np.eye(3),)),
+        Contract("False for a scaled rotation", (2.0 * _R_FIXED,)),
+        Contract("False for a wrong shape (3, 2)", (_R_FIXED[:, :2],)),
+        Contract("False for a wrong shape (4, 4)", (np.eye(4),)),
+        Contract("False for NaN entries", (np.full((3, 3), np.nan),)),
+        Contract("False for infinite entries", (np.diag([1.0, np.inf, 1.0]),)),
+        Contract("never raises: False for non-numeric input", ("not a matrix",)),
+        Contract("accepts a nested list", (_R_FIXED.tolist(),)),
+        Contract("default atol 1e-5 accepts a rotation rounded to 6 decimals (|R^T R - I| = 1.4e-6)",
+                 (_R_ROUNDED,)),
+        Contract("default atol 1e-5: just inside, |R^T R - I| = 9.8e-6", (np.diag([1.0, 1.0, 1.0 + 4.9e-6]),)),
+        Contract("default atol 1e-5: just outside, |R^T R - I| = 1.02e-5", (np.diag([1.0, 1.0, 1.0 + 5.1e-6]),)),
+        Contract("default atol 1e-5 scaled by 1e-3 (atol=1e-8): just inside", (np.diag([1.0, 1.0, 1.0 + 4.9e-9]), 1e-8)),
+        Contract("default atol 1e-5 scaled by 1e-3 (atol=1e-8): just outside", (np.diag([1.0, 1.0, 1.0 + 5.1e-9]), 1e-8)),
+        Contract("default atol 1e-5 scaled by 1e3 (atol=1e-2): just inside", (np.diag([1.0, 1.0, 1.0 + 4.9e-3]), 1e-2)),
+        Contract("default atol 1e-5 scaled by 1e3 (atol=1e-2): just outside", (np.diag([1.0, 1.0, 1.0 + 5.1e-3]), 1e-2)),
+        Contract("the bound is included: max |R^T R - I| <= atol", (_EXACT_DEV, 2.0**-19 + 2.0**-40)),
+        Contract("det > 0 is required also within a loose atol", (np.diag([1.0, 1.0, -1.0]), 3.0)),
+    ],
+    "euler_to_matrix": [
+        Contract("R = Rz(gamma) @ Ry(beta) @ Rx(alpha)", (0.1, -0.4, 0.7)),
+        Contract("alpha is the roll about x", (0.3, 0.0, 0.0)),
+        Contract("beta is the pitch about y", (0.0, 0.3, 0.0)),
+        Contract("gamma is the yaw about z", (0.0, 0.0, 0.3)),
+        Contract("angles in radians", (np.pi / 2, 0.0, 0.0)),
+    ],
+    "matrix_to_euler": [
+        Contract("(alpha, beta, gamma) with R = Rz(gamma) Ry(beta) Rx(alpha)", (_euler_matrix(0.3, -0.6, 2.5),)),
+        Contract("beta in [-pi/2, pi/2]", (_euler_matrix(0.2, 2.0, 0.1),)),
+        Contract("alpha and gamma in [-pi, pi] (gamma = pi)", (_euler_matrix(0.4, 0.2, np.pi),)),
+        Contract("alpha and gamma in [-pi, pi] (alpha near -pi)", (_euler_matrix(-3.1, 0.5, -2.9),)),
+        Contract("gimbal lock at beta = pi/2: alpha = 0, gamma carries the rotation about z",
+                 (_euler_matrix(0.3, np.pi / 2, 0.5),)),
+        Contract("gimbal lock at beta = -pi/2: alpha = 0", (_euler_matrix(0.3, -np.pi / 2, 0.5),)),
+        Contract("gimbal lock, cos(beta) < 1e-9: just inside (cos beta = 5e-10), alpha = 0",
+                 (_euler_matrix(0.7, np.pi / 2 - 5e-10, 0.4),)),
+        Contract("gimbal lock, cos(beta) < 1e-9: just outside (cos beta = 2e-9), alpha is kept",
+                 (_euler_matrix(0.7, np.pi / 2 - 2e-9, 0.4),)),
+        Contract("gimbal lock, cos(beta) < 1e-9: just outside at beta near -pi/2",
+                 (_euler_matrix(-0.6, -np.pi / 2 + 2e-9, 1.2),)),
+        Contract("Raises ValueError if R is not a rotation (a reflection)", (np.diag([1.0, -1.0, 1.0]),)),
+        Contract("Raises ValueError if R is not a rotation (scaled)", (2.0 * np.eye(3),)),
+    ],
+    "hat": [
+        Contract("[[0, -w3, w2], [w3, 0, -w1], [-w2, w1, 0]]", (np.array([1.0, 2.0, 3.0]),)),
+        Contract("hat(0) is the zero matrix", (np.zeros(3),)),
+        Contract("accepts an array_like (list)", ([0.5, -1.5, 2.5],)),
+        Contract("Raises ValueError if w does not have shape (3,): length 4", (np.ones(4),)),
+        Contract("Raises ValueError if w does not have shape (3,): shape (3, 1)", (np.ones((3, 1)),)),
+        Contract("Raises ValueError if w does not have shape (3,): length 2", (np.ones(2),)),
+    ],
+    "vee": [
+        Contract("(W[2, 1], W[0, 2], W[1, 0])", (np.array([[0.0, -2.0, -1.2], [2.0, 0.0, -0.3], [1.2, 0.3, 0.0]]),)),
+        Contract("vee of the zero matrix is zero", (np.zeros((3, 3)),)),
+        Contract("skew-symmetric to 1e-9: just inside, max |W + W^T| = 8e-10 is accepted",
+                 (np.array([[4e-10, -2.0, -1.2], [2.0, 0.0, -0.3], [1.2, 0.3, 0.0]]),)),
+        Contract("skew-symmetric to 1e-9: just outside, max |W + W^T| = 1.2e-9 raises ValueError",
+                 (np.array([[6e-10, -2.0, -1.2], [2.0, 0.0, -0.3], [1.2, 0.3, 0.0]]),)),
+        Contract("skew-symmetric to 1e-9 (absolute): entries scaled by 1e3, 1.2e-9 still raises",
+                 (np.array([[6e-10, -2e3, -1.2e3], [2e3, 0.0, -0.3e3], [1.2e3, 0.3e3, 0.0]]),)),
+        Contract("skew-symmetric to 1e-9 (absolute): entries scaled by 1e-3, 8e-10 is accepted",
+                 (np.array([[4e-10, -2e-3, -1.2e-3], [2e-3, 0.0, -0.3e-3], [1.2e-3, 0.3e-3, 0.0]]),)),
+        Contract("Raises ValueError if W is not skew-symmetric (identity)", (np.eye(3),)),
+        Contract("Raises ValueError if W is not (3, 3)", (np.zeros((2, 2)),)),
+    ],
+    "so3_exp": [
+        Contract("R = exp(hat(rvec)): a quarter turn about +z is Rz(pi/2) (active)", (np.array([0.0, 0.0, np.pi / 2]),)),
+        Contract("the identity for rvec = 0", (np.zeros(3),)),
+        Contract("equal to cv2.Rodrigues to 1e-12 at angle 1e-12", (1e-12 * _AXIS,)),
+        Contract("equal to cv2.Rodrigues to 1e-12 at angle 1e-8", (1e-8 * _AXIS,)),
+        Contract("Taylor coefficients below theta = 1e-6: just inside (0.999e-6)", (0.999e-6 * _AXIS,)),
+        Contract("Taylor coefficients below theta = 1e-6: just outside (1.001e-6)", (1.001e-6 * _AXIS,)),
+        Contract("equal to cv2.Rodrigues to 1e-12 at angle 1e-4", (1e-4 * _AXIS,)),
+        Contract("equal to cv2.Rodrigues to 1e-12 at angle 0.05 (a switch far above 1e-6 would fail)", (0.05 * _AXIS,)),
+        Contract("equal to cv2.Rodrigues to 1e-12 at angle pi", (np.pi * _AXIS,)),
+        Contract("any angle, also theta > pi", (5.0 * _AXIS,)),
+        Contract("any angle, also theta > 2 pi", ((2 * np.pi + 0.3) * _AXIS,)),
+        Contract("rvec has exactly 3 elements: OpenCV's (3, 1) is accepted", (0.8 * _AXIS.reshape(3, 1),)),
+        Contract("Raises ValueError if rvec does not have exactly 3 elements (4)", (np.zeros(4),)),
+        Contract("Raises ValueError if rvec does not have exactly 3 elements (2)", (np.zeros(2),)),
+    ],
+    "so3_log": [
+        Contract("theta * n with exp(hat(rvec)) = R", (_rotvec_matrix([0.2, -0.5, 0.4]),)),
+        Contract("zero for the identity", (np.eye(3),)),
+        Contract("accurate at tiny angles (1e-10)", (_rotvec_matrix(1e-10 * _AXIS),)),
+        Contract("accurate just below the small-angle switch 1e-6", (_rotvec_matrix(0.999e-6 * _AXIS),)),
+        Contract("accurate just above the small-angle switch 1e-6", (_rotvec_matrix(1.001e-6 * _AXIS),)),
+        Contract("moderate angle just below pi/2 (antisymmetric part)", (_rotvec_matrix((np.pi / 2 - 1e-3) * _AXIS),)),
+        Contract("angle just above pi/2 (symmetric part)", (_rotvec_matrix((np.pi / 2 + 1e-3) * _AXIS),)),
+        Contract("theta in [0, pi]: a rotation by 3.0 rad", (_rotvec_matrix(3.0 * _AXIS),)),
+        Contract("theta in [0, pi]: rvec of angle 4 rad comes back as 2 pi - 4 about -n", (_rotvec_matrix(4.0 * _AXIS),)),
+        Contract("at theta = pi either sign of n: half turn about x", (np.diag([1.0, -1.0, -1.0]),)),
+        Contract("at theta = pi either sign of n: half turn about y", (np.diag([-1.0, 1.0, -1.0]),)),
+        Contract("at theta = pi either sign of n: half turn about z", (np.diag([-1.0, -1.0, 1.0]),)),
+        Contract("at theta = pi either sign of n: general axis, R = 2 n n^T - I exactly symmetric (sin(theta) n = 0)",
+                 (2.0 * np.outer(_AXIS, _AXIS) - np.eye(3),)),
+        Contract("at theta = pi either sign of n: general axis from Rodrigues' formula", (_rotvec_matrix(np.pi * _AXIS),)),
+        Contract("just below pi the sign of n is determined", (_rotvec_matrix((np.pi - 1e-7) * _AXIS),)),
+        Contract("Raises ValueError if R is not a rotation (a reflection)", (np.diag([1.0, 1.0, -1.0]),)),
+        Contract("Raises ValueError if R is not a rotation (not orthogonal)", (2.0 * np.eye(3),)),
+    ],
+    "quat_multiply": [
+        Contract("Hamilton: i j = k", (np.array([0.0, 1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0, 0.0]))),
+        Contract("Hamilton: j i = -k (not commutative)", (np.array([0.0, 0.0, 1.0, 0.0]), np.array([0.0, 1.0, 0.0, 0.0]))),
+        Contract("Hamilton: i i = -1", (np.array([0.0, 1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0, 0.0]))),
+        Contract("(p_w q_w - p.q, p_w q + q_w p + p x q), w first",
+                 (np.array([0.5, 0.5, -0.5, 0.5]), np.array([0.2, 0.4, 0.4, 0.8]))),
+        Contract("any quaternions, no normalisation", (np.array([2.0, -1.0, 0.5, 3.0]), np.array([-0.3, 1.5, 2.0, -1.0]))),
+    ],
+    "quat_to_matrix": [
+        Contract("(0, R v) = q (0, v) q*: a quarter turn about +z",
+                 (np.array([math.cos(np.pi / 4), 0.0, 0.0, math.sin(np.pi / 4)]),)),
+        Contract("w first (w, x, y, z)", (_Q0,)),
+        Contract("q and -q give the same matrix", (-_Q0,)),
+        Contract("normalised first: 4 q", (4.0 * _Q0,)),
+        Contract("normalised first: 1e-3 q", (1e-3 * _Q0,)),
+        Contract("norm below 1e-12: just outside (norm 2e-12) is normalised and accepted", (2e-12 * _Q0,)),
+        Contract("norm below 1e-12: just inside (norm 5e-13) raises ValueError", (5e-13 * _Q0,)),
+        Contract("Raises ValueError for the zero quaternion (norm below 1e-12)", (np.zeros(4),)),
+        Contract("Raises ValueError if q does not have shape (4,): length 3", (np.ones(3),)),
+        Contract("Raises ValueError if q does not have shape (4,): length 5", (np.ones(5),)),
+    ],
+    "matrix_to_quat": [
+        Contract("unit quaternion (w, x, y, z) of Rz(pi/2)", (_euler_matrix(0.0, 0.0, np.pi / 2),)),
+        Contract("canonical sign w >= 0 (a large rotation)", (_euler_matrix(0.3, -1.0, 2.9),)),
+        Contract("Shepperd, largest term 1 + tr R (small angle)", (_rotvec_matrix(1e-9 * _AXIS),)),
+        Contract("Shepperd, largest term on r11 (2.8 rad about a mostly-x axis)", (_rotvec_matrix(2.8 * _unit_fixed([1.0, 0.3, -0.2])),)),
+        Contract("Shepperd, largest term on r22 (2.8 rad about a mostly-y axis)", (_rotvec_matrix(2.8 * _unit_fixed([0.2, -1.0, 0.3])),)),
+        Contract("Shepperd, largest term on r33 (2.8 rad about a mostly-z axis)", (_rotvec_matrix(2.8 * _unit_fixed([-0.3, 0.2, 1.0])),)),
+        Contract("at w = 0 (angle pi) either sign: half turn about x", (np.diag([1.0, -1.0, -1.0]),)),
+        Contract("at w = 0 (angle pi) either sign: half turn about y", (np.diag([-1.0, 1.0, -1.0]),)),
+        Contract("at w = 0 (angle pi) either sign: half turn about z", (np.diag([-1.0, -1.0, 1.0]),)),
+        Contract("w >= 0 just below angle pi (w barely positive)", (_rotvec_matrix((np.pi - 1e-4) * _AXIS),)),
+        Contract("Raises ValueError if R is not a rotation (a reflection)", (np.diag([1.0, 1.0, -1.0]),)),
+        Contract("Raises ValueError if R is not a rotation (-I)", (-np.eye(3),)),
+        Contract("Raises ValueError if R is not a rotation (not orthogonal, det > 0)", (2.0 * np.eye(3),)),
+    ],
+    "slerp": [
+        Contract("shape (n, 4); t = 0 gives q0, t = 1 gives q1; constant angular speed",
+                 (_Q0, _qmul(_Q0, _quat_fixed(1.2, [0.0, 1.0, 0.0])), _T_GRID)),
+        Contract("q1 is replaced by -q1 when q0 . q1 < 0 (the short way)",
+                 (_Q0, -_qmul(_Q0, _quat_fixed(1.2, [0.0, 1.0, 0.0])), _T_GRID)),
+        Contract("non-zero quaternions, normalised first", (3.0 * _Q0, 0.5 * _qmul(_Q0, _quat_fixed(2.0, [1.0, 1.0, 0.0])), _T_GRID)),
+        Contract("a large angle between q0 and q1 (Omega near pi/2)", (_Q0, _qmul(_Q0, _quat_fixed(3.0, [0.2, 0.3, -1.0])), _T_GRID)),
+        Contract("the linear blend when q0 . q1 > 1 - 1e-12: just inside (Omega = 1e-6)",
+                 (_Q0, _qmul(_Q0, _quat_fixed(2e-6, [1.0, -2.0, 0.5])), _T_GRID)),
+        Contract("the linear blend when q0 . q1 > 1 - 1e-12: just outside (Omega = 2e-6), the slerp formula",
+                 (_Q0, _qmul(_Q0, _quat_fixed(4e-6, [1.0, -2.0, 0.5])), _T_GRID)),
+        Contract("q0 = q1 (sin Omega = 0)", (_Q0, _Q0.copy(), _T_GRID)),
+        Contract("q1 = -q0: the same rotation, no motion", (_Q0, -_Q0, _T_GRID)),
+        Contract("t of length 1", (np.array([1.0, 0.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0, 0.0]), np.array([0.5]))),
+    ],
+    "nearest_rotation": [
+        Contract("a rotation is its own nearest rotation", (_R_FIXED,)),
+        Contract("a scaled rotation gives the rotation", (2.5 * _R_FIXED,)),
+        Contract("U diag(1, 1, det(U V^T)) V^T: det(M) < 0 still gives a rotation",
+                 (_R_FIXED @ np.diag([1.1, 0.9, -0.2]),)),
+        Contract("U diag(1, 1, det(U V^T)) V^T: a general matrix", (np.array([[1.0, 0.4, -0.3], [0.2, 0.8, 0.5], [-0.6, 0.1, 1.3]]),)),
+        Contract("not transposed (V^T as numpy returns it)", (_R_FIXED @ np.diag([1.1, 0.9, 0.7]),)),
+        Contract("a rotation also for a singular M of rank 2 (det(M) = 0, det(U V^T) = +-1)",
+                 (_R_FIXED @ np.diag([1.2, 0.7, 0.0]),)),
+        Contract("Raises ValueError if M is not (3, 3): (2, 3)", (np.ones((2, 3)),)),
+        Contract("Raises ValueError if M is not (3, 3): (4, 4)", (np.eye(4),)),
+        Contract("Raises ValueError if M has a non-finite entry", (np.diag([1.0, np.nan, 1.0]),)),
+    ],
+    "se3_exp": [
+        Contract("omega = 0 is a pure translation by rho", (np.array([1.0, 2.0, 3.0, 0.0, 0.0, 0.0]),)),
+        Contract("translation V rho, rotation so3_exp(omega): a quarter screw about z",
+                 (np.array([1.0, 0.0, 0.0, 0.0, 0.0, np.pi / 2]),)),
+        Contract("xi = (rho, omega), translational part first", (np.array([0.5, -1.0, 2.0, 0.3, 0.2, -0.1]),)),
+        Contract("Taylor coefficients below theta = 1e-6: just inside (0.999e-6)",
+                 (np.r_[1.0, -2.0, 0.5, 0.999e-6 * _AXIS],)),
+        Contract("Taylor coefficients below theta = 1e-6: just outside (1.001e-6)",
+                 (np.r_[1.0, -2.0, 0.5, 1.001e-6 * _AXIS],)),
+        Contract("within 1e-13 (1 + |rho|) of the exact matrix just above the switch (theta = 1.1e-6)",
+                 (np.r_[1.0, -2.0, 0.5, 1.1e-6 * _AXIS],)),
+        Contract("within 1e-13 (1 + |rho|) of the exact matrix at theta = 3e-6", (np.r_[-3.0, 1.0, 2.0, 3e-6 * _AXIS],)),
+        Contract("within 1e-13 (1 + |rho|) of the exact matrix at theta = 1e-5", (np.r_[2.0, 2.0, -1.0, 1e-5 * _AXIS],)),
+        Contract("within 1e-13 (1 + |rho|) of the exact matrix at theta = 1e-3", (np.r_[2.0, -1.0, 1.0, 1e-3 * _AXIS],)),
+        Contract("any angle: theta = pi", (np.r_[1.0, 1.0, 1.0, np.pi * _AXIS],)),
+        Contract("any angle: theta = 5", (np.r_[0.3, -0.7, 1.1, 5.0 * _AXIS],)),
+        Contract("Raises ValueError if xi does not have exactly 6 elements (5)", (np.zeros(5),)),
+        Contract("Raises ValueError if xi does not have exactly 6 elements (7)", (np.zeros(7),)),
+    ],
+}
+
+# Every branch of the references is reached by the cases above (tests/test_check_coverage.py).
+UNREACHED_BRANCHES = {}
+
 CHECKS = [
     Check(grade_id="test_elementary_rotation", function="elementary_rotation",
           cases=_cases_elementary_rotation, compare=allclose(rtol=0, atol=1e-12),
@@ -333,5 +566,7 @@ CHECKS = [
     Check(grade_id="test_nearest_rotation", function="nearest_rotation",
           cases=_cases_nearest_rotation, compare=allclose(rtol=0, atol=1e-9)),
     Check(grade_id="test_se3_exp", function="se3_exp",
-          cases=_cases_se3_exp, compare=allclose(rtol=0, atol=1e-10), forbid=NO_RODRIGUES),
+          cases=_cases_se3_exp, compare=allclose(rtol=1e-13, atol=1e-13), forbid=NO_RODRIGUES),
 ]
+
+CHECKS = [dataclasses.replace(c, contracts=CONTRACTS[c.function]) for c in CHECKS]
