@@ -263,15 +263,22 @@ def so3_exp(rvec):
                      [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
                      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
 '''),
-    ("so3_log: through Shepperd's quaternion, theta = 2 atan2(|v|, w)", '''
+    ("so3_log: the axis as the null vector of R - I (SVD) past 60 degrees, the antisymmetric part below", '''
 def so3_log(R):
-    q = matrix_to_quat(R)          # raises ValueError for a non-rotation
-    w, v = q[0], q[1:]
-    nv = np.linalg.norm(v)
-    if nv < 1e-300:
-        return np.zeros(3)
-    th = 2.0 * np.arctan2(nv, w)
-    return th / nv * v
+    if not is_rotation(R):
+        raise ValueError("R is not a rotation")
+    R = np.asarray(R, dtype=float)
+    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])   # 2 sin(theta) n
+    cos_t = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    sin_t = 0.5 * np.sqrt(w @ w)
+    theta = np.arctan2(sin_t, cos_t)
+    if cos_t >= 0.5:
+        k = 0.5 * (1.0 + theta * theta / 6.0) if sin_t < 1e-8 else 0.5 * theta / sin_t
+        return k * w
+    n = np.linalg.svd(R - np.eye(3))[2][-1]
+    if n @ w < 0:
+        n = -n
+    return theta * n
 '''),
     ("quat_multiply: the left-multiplication matrix of p", '''
 def quat_multiply(p, q):
