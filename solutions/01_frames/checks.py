@@ -311,6 +311,8 @@ CONTRACTS = {
         Contract("|q - p| <= 1e-12 * max(1, |p|, |q|): just outside at |p| = 1000", (np.array([1000.0, 0.0]), np.array([1000.0 + 1.1e-9, 0.0]))),
         Contract("|q - p| <= 1e-12 * max(1, |p|, |q|): the 1 matters near the origin, just inside raises", (np.array([1e-3, 0.0]), np.array([1e-3 + 0.9e-12, 0.0]))),
         Contract("|q - p| <= 1e-12 * max(1, |p|, |q|): near the origin, just outside", (np.array([1e-3, 0.0]), np.array([1e-3 + 1.1e-12, 0.0]))),
+        Contract("|q - p| <= 1e-12 * max(1, |p|, |q|): near the origin, 1.05e-12 does not raise (the constant is 1)", (np.array([1e-3, 0.0]), np.array([1e-3 + 1.05e-12, 0.0]))),
+        Contract("|q - p| <= 1e-12 * max(1, |p|, |q|): the bound is included", (np.array([0.0, 0.0]), np.array([1e-12, 0.0]))),
     ],
     "intersect_lines": [
         Contract("(x, y, 1) for a finite intersection", (np.array([1.0, 0.0, -2.0]), np.array([0.0, 1.0, -3.0]))),
@@ -321,6 +323,9 @@ CONTRACTS = {
         Contract("|l x m| <= 1e-12 |l| |m|: just outside (ratio 2e-12) intersects", (np.array([1.0, 0.0, 0.0]), np.array([1.0, 2e-12, 0.0]))),
         Contract("|l x m| <= 1e-12 |l| |m| is relative: scaled by 1e3, ratio 5e-13 raises", (np.array([1e3, 0.0, 0.0]), np.array([1e3, 0.5e-9, 0.0]))),
         Contract("|l x m| <= 1e-12 |l| |m| is relative: scaled by 1e-3, ratio 2e-12 intersects", (np.array([1e-3, 0.0, 0.0]), np.array([1e-3, 2e-15, 0.0]))),
+        Contract("|l x m| <= 1e-12 |l| |m|: the bound is included", (np.array([1.0, 0.0, 0.0]), np.array([1.0, 1e-12, 0.0]))),
+        Contract("parallel when |x_3| <= 1e-12 |x|: just outside (5e-12), a far but finite point", (np.array([0.0, 1.0, 0.0]), np.array([5e-12, 1.0, -1.0]))),
+        Contract("parallel when |x_3| <= 1e-12 |x|: the bound is included (a point at infinity)", (np.array([0.0, 1.0, 0.0]), np.array([1e-12, 1.0, -1.0]))),
     ],
     "plane_through_points": [
         Contract("(n, -d) with |n| = 1 along (Q - P) x (R - P)", (np.array([0.0, 0.0, 2.0]), np.array([1.0, 0.0, 2.0]), np.array([0.0, 1.0, 2.0]))),
@@ -352,6 +357,8 @@ CONTRACTS = {
         Contract("large translations keep their accuracy", (_T2 * np.r_[1, 1, 1, 1][:, None] + np.c_[np.zeros((4, 3)), [1e3, -2e3, 5e2, 0.0]],)),
         Contract("Raises ValueError if the last row is not (0, 0, 0, 1)", (np.r_[_T1[:3], [[0.5, 0.0, 0.0, 1.0]]],)),
         Contract("Raises ValueError if the last row is scaled (0, 0, 0, 2)", (np.r_[_T1[:3], [[0.0, 0.0, 0.0, 2.0]]],)),
+        Contract("the last row (0, 0, 0, 1) to 1e-12: just inside (off by 5e-13) is accepted", (np.r_[_T1[:3], [[0.0, 0.0, 5e-13, 1.0]]],)),
+        Contract("the last row (0, 0, 0, 1) to 1e-12: just outside (off by 5e-12) raises", (np.r_[_T1[:3], [[0.0, 0.0, 0.0, 1.0 + 5e-12]]],)),
         Contract("Raises ValueError if the rotation block is not a rotation", (np.r_[np.c_[2.0 * _R1, [1.0, 2.0, 3.0]], [[0.0, 0.0, 0.0, 1.0]]],)),
     ],
     "transform_points": [
@@ -369,6 +376,7 @@ CONTRACTS = {
     ],
     "fit_euclidean_2d": [
         Contract("an exact rotation and translation is recovered", (_SQ, _SQ @ np.array([[0.6, -0.8], [0.8, 0.6]]).T + [2.0, -1.0])),
+        Contract("centred points: the rotation from the points minus their centroids", (_SQ + [5.0, -3.0], (_SQ + [5.0, -3.0]) @ np.array([[0.8, 0.6], [-0.6, 0.8]]).T + [1.0, 4.0])),
         Contract("N >= 2: two points are enough", (np.array([[0.0, 0.0], [2.0, 0.0]]), np.array([[1.0, 1.0], [1.0, 3.0]]))),
         Contract("a scaled copy still gives a rotation (least squares)", (_SQ, 2.5 * _SQ)),
         Contract("Raises ValueError for N < 2", (np.array([[1.0, 2.0]]), np.array([[0.0, 0.0]]))),
