@@ -5,7 +5,8 @@ The course was written from source texts kept next to the repository during deve
 cites its sources bibliographically (authors, title, chapter, year, a public link where one exists).
 This test fails when a solution notebook, a released notebook or a page of the book (``book/``, when
 the repository has one) names a path outside the repository: ``shared/``, a parent directory
-``../``, or one of the development file names ``000_*``, ``001_*``, ``002_*``.
+``../``, one of the development file names ``000_*``, ``001_*``, ``002_*``, or their numbers
+("source 000").
 """
 import json
 import pathlib
@@ -20,6 +21,7 @@ OUTSIDE = [
     (re.compile(r"(?<![\w.-])shared/"), "a folder 'shared/' next to the repository"),
     (re.compile(r"(?<![\w.])\.\./"), "a path into the parent directory '../'"),
     (re.compile(r"(?<![\w.-])00[0-2]_(?:[0-9a-f]{4,}|\*|\b)"), "a development source file name (000_*, 001_*, 002_*)"),
+    (re.compile(r"\bsources? 00[0-2]\b", re.I), "a development source number ('source 000')"),
 ]
 BOOK_SUFFIXES = {".md", ".ipynb", ".rst", ".txt", ".html", ".yml", ".yaml", ".toml", ".py", ".cfg"}
 
@@ -75,7 +77,8 @@ def test_no_reference_outside_the_repository(path):
 def test_the_patterns_catch_what_they_must(tmp_path):
     """The test itself can fail: each pattern catches its kind of reference and spares ordinary text."""
     bad = ["see `shared/sources/README.md`", "file `000_*` of the sources", "(`001_ab95d55f4693f141.txt`)",
-           "open ../shared/data/zhang/", "Lien's slides (`002_*.txt`)"]
+           "open ../shared/data/zhang/", "Lien's slides (`002_*.txt`)",
+           "section 6.3.2 (source 000)", "(course source 002)"]
     good = ["Forsyth and Ponce, *Computer Vision: A Modern Approach*, ch. 6", "x = 1000_000",
             "a shared convention", "np.r_[0.0, 1.0]", "range 0..1", "the file camgeo/data.py"]
     page = tmp_path / "page.md"
