@@ -20,7 +20,8 @@ from autograder.checks import Check, Contract, allclose, custom, equal, same_rot
 
 # Library calls that would answer an exercise of this chapter.
 NO_ROTATION_LIBRARY = ("scipy.spatial.transform",)
-NO_RODRIGUES = ("cv2.Rodrigues", "scipy.spatial.transform", "scipy.linalg.expm", "scipy.linalg.logm")
+NO_RODRIGUES = ("cv2.Rodrigues", "scipy.spatial.transform", "scipy.linalg.expm", "scipy.linalg.logm",
+                "mpmath", "sympy")   # mpmath.expm / sympy's Matrix.exp would answer the exponentials too
 
 
 # ----------------------------------------------------------------------------- helpers
