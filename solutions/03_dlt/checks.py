@@ -10,7 +10,7 @@ import functools
 
 import numpy as np
 
-from autograder.checks import Check, allclose, custom, equal, up_to_scale
+from autograder.checks import Check, Contract, allclose, custom, equal, up_to_scale
 from camgeo.scenes import random_rotation
 
 EXACT = allclose(rtol=1e-9, atol=1e-9)
@@ -133,6 +133,7 @@ def _cases_project(rng):
     P0 = K @ np.column_stack([np.eye(3), np.zeros(3)])
     cases.append((P0, np.array([[1.0, 1.0, 5.0], [0.5, -2.0, 0.0]])))   # on the principal plane: raise
     cases.append((P0, np.zeros((1, 3))))                                  # the optical centre: raise
+    cases.append((P0 * rng.uniform(-5.0, -0.1), np.array([[0.2, 0.1, 3.0], [0.0, 0.0, -rng.uniform(0.1, 5.0)]])))  # behind
     return cases
 
 
@@ -316,10 +317,288 @@ CHECKS = [
           forbid=("cv2.calibrateCamera",)),
     Check("test_decompose_rq", "decompose_rq", _cases_decompose, DECOMPOSED, forbid=DECOMPOSERS),
     Check("test_decompose_closed_form", "decompose_closed_form", _cases_closed_form, DECOMPOSED, forbid=DECOMPOSERS),
-    Check("test_homography_dlt", "homography_dlt", _cases_homography, up_to_scale(atol=1e-7),
+    Check("test_homography_dlt", "homography_dlt", _cases_homography, allclose(rtol=1e-6, atol=1e-8),
           forbid=HOMOGRAPHY_ESTIMATORS),
     Check("test_calibrate_line", "calibrate_line", _cases_calibrate_line, up_to_scale(atol=1e-7)),
     Check("test_backproject_ray", "backproject_ray", _cases_backproject_ray, allclose(rtol=1e-7, atol=1e-8)),
     Check("test_backproject_to_plane", "backproject_to_plane", _cases_backproject_to_plane,
           allclose(rtol=1e-7, atol=1e-7)),
 ]
+
+
+# ----------------------------------------------------------------- contract tables (fixed cases, every run)
+# Every sentence of a docstring that states a contract has a fixed case here, drawn before the random ones,
+# so that the verdict on it cannot depend on the grading run's seed. Near a stated threshold there is one case
+# just inside and one just outside (a factor of about 10 each way, far above round-off), also with the inputs
+# scaled by 1e-3 and 1e3 where an absolute test would differ from the stated relative one.
+_FIX = np.random.default_rng(30300)
+_K0 = np.array([[800.0, 2.0, 320.0], [0.0, 820.0, 240.0], [0.0, 0.0, 1.0]])
+_R0, _t0 = _look_at(np.array([4.0, -3.0, 2.0]), np.zeros(3))
+_P0 = _P(_K0, _R0, _t0)
+_PI = np.array([[500.0, 0.0, 320.0, 0.0], [0.0, 500.0, 240.0, 0.0], [0.0, 0.0, 1.0, 0.0]])   # K [I | 0]
+_AFFINE = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 0, 1.0]])
+_X15 = _FIX.uniform(-1.0, 1.0, (15, 3))
+_UV15 = _pixels(_P0, _X15)
+_NOISE15 = _FIX.normal(0.0, 0.5, (15, 2))
+
+
+def _diag_camera(ratio, middle=1.0, scale=1.0):
+    """P = scale [diag(1, middle, ratio) | b]: A has singular values (1, middle, ratio) exactly, C = (-1, -2, -3)."""
+    A = np.diag([1.0, middle, ratio])
+    return scale * np.column_stack([A, -A @ np.array([-1.0, -2.0, -3.0])])
+
+
+def _near_singular(sentence):
+    """Just inside / just outside the stated 1e-12 singular-value ratio, at scales 1, 1e-3, 1e3, and a case where a
+    relative determinant test (det A / s1^3 = middle * ratio) disagrees with the ratio."""
+    out = []
+    for scale in (1.0, 1e-3, 1e3):
+        out.append(Contract(sentence + " (s3/s1 = 1e-11: just inside 1e-12, scale %g)" % scale, (_diag_camera(1e-11, 1.0, scale),)))
+        out.append(Contract(sentence + " (s3/s1 = 1e-13: just outside 1e-12, raise, scale %g)" % scale, (_diag_camera(1e-13, 1.0, scale),)))
+    out.append(Contract(sentence + " (s = (1, 1e-3, 1e-11): the ratio is above 1e-12 although det A / s1^3 = 1e-14)",
+                        (_diag_camera(1e-11, 1e-3),)))
+    return out
+
+
+def _shifted_plane(X, off, axis=2):
+    Y = X.copy()
+    Y[:, axis] = off
+    return Y
+
+
+def _plane_plus(n_off, eps=0.0):
+    """15 points: 15 - n_off on the plane z = 0.2 (moved off it by eps * a fixed pattern), n_off generic ones."""
+    X = _X15.copy()
+    X[: 15 - n_off, 2] = 0.2 + eps * np.sin(np.arange(15 - n_off) * 1.7)
+    return X
+
+
+def _others_ratio(X):
+    """min over i of s4/s1 of the Hartley-normalised homogeneous coordinates of all points but i."""
+    c = X.mean(axis=0)
+    s = np.sqrt(3) / np.linalg.norm(X - c, axis=1).mean()
+    Xh = np.column_stack([s * (X - c), np.ones(len(X))])
+    sv = np.linalg.svd(np.stack([np.delete(Xh, i, axis=0) for i in range(len(X))]), compute_uv=False)
+    return float(np.min(sv[:, 3] / sv[:, 0]))
+
+
+def _eps_for_ratio(target):
+    lo, hi = 1e-14, 1e-2          # the ratio grows linearly with eps
+    for _ in range(80):
+        mid = np.sqrt(lo * hi)
+        lo, hi = (mid, hi) if _others_ratio(_plane_plus(1, mid)) < target else (lo, mid)
+    return hi
+
+
+_EPS_IN, _EPS_OUT = _eps_for_ratio(1e-7), _eps_for_ratio(1e-9)
+_PP_IN, _PP_OUT = _plane_plus(1, _EPS_IN), _plane_plus(1, _EPS_OUT)
+_PLANE15 = _plane_plus(0)
+_PP1, _PP2 = _plane_plus(1), _plane_plus(2)
+
+
+def _line_near(delta):
+    x = np.array([0.0, 1.0, 1.0 + delta])
+    return x, (2.0 * x + 1.0) / (0.3 * x + 1.0)
+
+
+def _ratio_line(delta):
+    x, u = _line_near(delta)
+    def n1(v):
+        c = v.mean()
+        return np.sqrt(1.0) / np.abs(v - c).mean() * (v - c)
+    a, b = n1(x), n1(u)
+    s = np.r_[np.linalg.svd(np.column_stack([a, np.ones(3), -b * a, -b]), compute_uv=False), 0.0]
+    return s[-2] / s[0]
+
+
+def _delta_for(target, ratio, lo=1e-16, hi=1e-1):
+    for _ in range(80):
+        mid = np.sqrt(lo * hi)
+        lo, hi = (mid, hi) if ratio(mid) < target else (lo, mid)
+    return hi
+
+
+def _quad_near(delta):
+    xy = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, delta], [0.3, 1.0]])
+    H = np.array([[1.2, 0.1, 3.0], [-0.05, 0.9, 1.0], [0.01, 0.02, 1.0]])
+    w = np.column_stack([xy, np.ones(4)]) @ H.T
+    return xy, w[:, :2] / w[:, 2:]
+
+
+def _ratio_quad(delta):
+    xy, uv = _quad_near(delta)
+    def n2(p):
+        c = p.mean(axis=0)
+        return np.sqrt(2.0) / np.linalg.norm(p - c, axis=1).mean() * (p - c)
+    a = np.column_stack([n2(xy), np.ones(4)])
+    b = n2(uv)
+    M = np.zeros((8, 9))
+    M[0::2, 0:3], M[0::2, 6:9] = a, -b[:, 0:1] * a
+    M[1::2, 3:6], M[1::2, 6:9] = a, -b[:, 1:2] * a
+    s = np.r_[np.linalg.svd(M, compute_uv=False), 0.0]
+    return s[-2] / s[0]
+
+
+_DL_IN, _DL_OUT = _delta_for(1e-7, _ratio_line), _delta_for(1e-9, _ratio_line)
+_DQ_IN, _DQ_OUT = _delta_for(1e-7, _ratio_quad), _delta_for(1e-9, _ratio_quad)
+_H_NEG = np.array([[-1.1, 0.2, 5.0], [0.1, -0.9, 3.0], [0.001, 0.002, -1.0]])     # H22 < 0 as given: any sign is the same H
+
+
+def _hom_pixels(H, xy):
+    w = np.column_stack([xy, np.ones(len(xy))]) @ H.T
+    return w[:, :2] / w[:, 2:]
+
+
+_XY8 = _FIX.uniform(-50.0, 50.0, (8, 2))
+
+CONTRACTS = {
+    "intrinsics_from_skew_angle": [
+        Contract("theta = pi/2: zero skew, beta_Z = beta", (800.0, 780.0, np.pi / 2, 320.0, 240.0)),
+        Contract("gamma = -alpha cot(theta), beta_Z = beta / sin(theta) (theta = pi/3)", (800.0, 780.0, np.pi / 3, 320.0, 240.0)),
+        Contract("theta > pi/2 gives a positive gamma", (800.0, 780.0, 2.0, 320.0, 240.0)),
+        Contract("theta just inside (0, pi) is accepted", (800.0, 780.0, 1e-6, 320.0, 240.0)),
+        Contract("theta just below pi is accepted", (800.0, 780.0, np.pi - 1e-6, 320.0, 240.0)),
+        Contract("Raises ValueError when theta = 0", (800.0, 780.0, 0.0, 320.0, 240.0)),
+        Contract("Raises ValueError when theta = pi", (800.0, 780.0, np.pi, 320.0, 240.0)),
+        Contract("Raises ValueError when theta < 0", (800.0, 780.0, -0.1, 320.0, 240.0)),
+        Contract("radians: theta = 95 (degrees) raises ValueError", (800.0, 780.0, 95.0, 320.0, 240.0)),
+    ],
+    "projection_matrix": [
+        Contract("P = K [R | t] with world-to-camera R, t", (_K0, _R0, _t0)),
+    ],
+    "project": [
+        Contract("pixels (N, 2), one point", (_P0, _X15[:1])),
+        Contract("any scale or sign of P (-0.01 P)", (-0.01 * _P0, _X15)),
+        Contract("depth between 0 and 1 is in front (z_c = 0.5 and 1e-9)", (_PI, np.array([[0.1, 0.2, 0.5], [1e-9, 0.0, 1e-9]]))),
+        Contract("depth sign(det A) w: negative P, points in front", (-3.0 * _PI, np.array([[0.1, 0.2, 0.5], [0.3, -0.1, 4.0]]))),
+        Contract("Raises ValueError if a point has depth <= 0: w = 0 (principal plane)", (_PI, np.array([[1.0, 1.0, 5.0], [0.5, -2.0, 0.0]]))),
+        Contract("Raises ValueError if a point has depth <= 0: the optical centre", (_PI, np.zeros((1, 3)))),
+        Contract("Raises ValueError if a point has depth <= 0: behind the camera", (_PI, np.array([[0.0, 0.0, 2.0], [0.1, 0.0, -1e-9]]))),
+        Contract("Raises ValueError if a point has depth <= 0: behind a negative P (w > 0)", (-2.0 * _PI, np.array([[0.0, 0.0, -0.5]]))),
+        Contract("Raises ValueError if a point has depth <= 0: behind, P scaled by 1e-3", (1e-3 * _P0, np.array([[0.0, 0.0, 0.0], [8.0, -6.0, 4.0]]))),
+        Contract("Raises ValueError if a point has depth <= 0: singular left block (depth 0)", (_AFFINE, np.array([[1.0, 2.0, 3.0]]))),
+    ],
+    "optical_centre": [
+        Contract("C (3,) with P (C, 1) = 0, any scale and sign of P", (-1e-3 * _P0,)),
+        Contract("C for P scaled by 1e3", (1e3 * _P0,)),
+        Contract("Raises ValueError when A is singular: an affine camera", (_AFFINE,)),
+    ] + _near_singular("Raises ValueError when the smallest singular value of A is at most 1e-12 times its largest"),
+    "dlt_system": [
+        Contract("rows 2i, 2i+1: (P^T, 0, -u P^T), (0, P^T, -v P^T), one point", (np.array([[1.0, 2.0, 3.0]]), np.array([[10.0, 20.0]]))),
+        Contract("rows interleaved point by point (3 points)", (_X15[:3], _UV15[:3])),
+        Contract("Raises ValueError on inconsistent shapes: different n", (_X15[:5], _UV15[:4])),
+        Contract("Raises ValueError on inconsistent shapes: X (n, 2)", (_X15[:5, :2], _UV15[:5])),
+        Contract("Raises ValueError on inconsistent shapes: uv transposed", (_X15[:5], _UV15[:5].T.copy())),
+        Contract("Raises ValueError on inconsistent shapes: uv (n, 3)", (_X15[:5], _X15[5:10])),
+    ],
+    "hartley_normalisation": [
+        Contract("returns (normalised (n, d), T (d+1, d+1)): mean distance, not RMS (d = 2)",
+                 (np.array([[100.0, 200.0], [300.0, 200.0], [300.0, 260.0], [100.0, 260.0], [220.0, 500.0]]),)),
+        Contract("d = 1", (np.array([[3.0], [5.0], [11.0]]),)),
+        Contract("d = 3, far from the origin", (_X15 + 1e4,)),
+        Contract("Raises ValueError if all points coincide", (np.full((4, 2), 7.0),)),
+        Contract("mean distance 1e-10 (1 + |c|): just above 1e-12 (1 + |c|), accepted",
+                 (np.array([[1000.0, 0.0], [1000.0, 1.5e-7], [1000.0, -1.5e-7]]),)),
+        Contract("mean distance 1e-11 at |c| = 1000: at most 1e-12 (1 + |c|) (relative, not absolute), raises ValueError",
+                 (np.array([[1000.0, 0.0], [1000.0, 1.5e-11], [1000.0, -1.5e-11]]),)),
+        Contract("mean distance 1e-13 at |c| = 0.5: at most 1e-12 (1 + |c|), raises ValueError",
+                 (np.array([[0.5, 0.0], [0.5, 1.5e-13], [0.5, -1.5e-13]]),)),
+    ],
+    "dlt_nullity": [
+        Contract("generic, noise-free: 1", (_X15, _UV15)),
+        Contract("generic, noisy: 0", (_X15, _UV15 + _NOISE15)),
+        Contract("coplanar, noise-free: 4", (_PLANE15, _pixels(_P0, _PLANE15))),
+        Contract("coplanar, noisy: 3", (_PLANE15, _pixels(_P0, _PLANE15) + _NOISE15)),
+        Contract("plane plus one point, noise-free: 2", (_PP1, _pixels(_P0, _PP1))),
+        Contract("plane plus one point, noisy: 1", (_PP1, _pixels(_P0, _PP1) + _NOISE15)),
+        Contract("6 points: 1 (exactly 12 rows)", (_X15[:6], _UV15[:6])),
+        Contract("5 points: missing singular values count as zero (2)", (_X15[:5], _UV15[:5])),
+        Contract("3 points: 6", (_X15[:3], _UV15[:3])),
+        Contract("rtol: zero when <= rtol * the largest (rtol = 1e-2 on noisy data)", (_X15, _UV15 + _NOISE15, 1e-2)),
+        Contract("rtol: a large rtol counts more zeros", (_X15, _UV15 + _NOISE15, 0.3)),
+        Contract("scale: world in mm, pixels scaled (normalised, so the same count)", (1e3 * _PP1, 1e-3 * _pixels(_P0, _PP1))),
+    ],
+    "calibrate_dlt": [
+        Contract("|P|_F = 1, det P[:, :3] > 0 (noise-free, normalised)", (_X15, _UV15, True)),
+        Contract("unnormalised", (_X15, _UV15, False)),
+        Contract("noisy, normalised", (_X15, _UV15 + _NOISE15, True)),
+        Contract("noisy, unnormalised: a different camera", (_X15, _UV15 + _NOISE15, False)),
+        Contract("n >= 6: exactly 6 points are enough", (_X15[:6], _UV15[:6] + 0.1 * _NOISE15[:6], True)),
+        Contract("Raises ValueError for fewer than 6 points", (_X15[:5], _UV15[:5], True)),
+        Contract("Raises ValueError for dlt_nullity > 1: coplanar, noisy", (_PLANE15, _pixels(_P0, _PLANE15) + _NOISE15, True)),
+        Contract("Raises ValueError for all points but one on a plane: noisy pixels", (_PP1, _pixels(_P0, _PP1) + _NOISE15, True)),
+        Contract("Raises ValueError for all points but one on a plane: noisy, unnormalised", (_PP1, _pixels(_P0, _PP1) + _NOISE15, False)),
+        Contract("Raises ValueError for all points but one on a plane: world in mm", (1e3 * _PP1, _pixels(_P0, _PP1) + _NOISE15, True)),
+        Contract("a plane plus two points is not degenerate", (_PP2, _pixels(_P0, _PP2) + _NOISE15, True)),
+        Contract("plane plus one point moved off its plane: s_4 = 1e-7 s_1 of the others, above 1e-8 (noise-free)",
+                 (_PP_IN, _pixels(_P0, _PP_IN), True)),
+        Contract("plane plus one point: s_4 = 1e-9 s_1 of the others, at most 1e-8: raise (noisy pixels)",
+                 (_PP_OUT, _pixels(_P0, _PP_OUT) + _NOISE15, True)),
+        Contract("s_4 = 1e-7 s_1 of the others, above 1e-8, world scaled by 1e-3 (normalised first): accepted",
+                 (1e-3 * _PP_IN, _pixels(_P0, _PP_IN), True)),
+        Contract("s_4 = 1e-9 s_1 at most 1e-8, world scaled by 1e-3: raise", (1e-3 * _PP_OUT, _pixels(_P0, _PP_OUT) + _NOISE15, True)),
+    ],
+    "calibrate_dlt_m34": [
+        Contract("P[2, 3] = 1, noise-free", (_X15, _UV15)),
+        Contract("noisy", (_X15, _UV15 + _NOISE15)),
+        Contract("exactly 6 points", (_X15[:6], _UV15[:6] + 0.1 * _NOISE15[:6])),
+        Contract("Raises ValueError for fewer than 6 points", (_X15[:5], _UV15[:5])),
+        Contract("Raises ValueError for dlt_nullity > 1 (coplanar)", (_PLANE15, _pixels(_P0, _PLANE15))),
+        Contract("Raises ValueError wherever calibrate_dlt does: a plane plus one point, noisy", (_PP1, _pixels(_P0, _PP1) + _NOISE15)),
+        Contract("s_4 <= 1e-8 s_1 of the other points: raise (s_4 = 1e-9 s_1, noisy)", (_PP_OUT, _pixels(_P0, _PP_OUT) + _NOISE15)),
+        Contract("s_4 = 1e-7 s_1 of the other points, above 1e-8: a camera (noise-free)", (_PP_IN, _pixels(_P0, _PP_IN))),
+    ],
+    "decompose_rq": [
+        Contract("K[2, 2] = 1, det R = +1 for a negative P", (-0.002 * _P0,)),
+        Contract("any scale: 1e3 P", (1e3 * _P0,)),
+        Contract("Raises ValueError if P[:, :3] is singular", (_AFFINE,)),
+    ] + _near_singular("Raises ValueError if P[:, :3] is singular: its smallest singular value at most 1e-12 times its largest"),
+    "decompose_closed_form": [
+        Contract("alpha, beta > 0, theta in (0, pi) for a negative P", (-2.0 * _P0,)),
+        Contract("any non-singular 3x4 matrix (sufficiency of Theorem 2)", (_FIX.normal(size=(3, 4)),)),
+        Contract("Raises ValueError if P[:, :3] is singular", (_AFFINE,)),
+    ] + _near_singular("Raises ValueError if P[:, :3] is singular: its smallest singular value at most 1e-12 times its largest"),
+    "homography_dlt": [
+        Contract("|H|_F = 1 and H[2, 2] >= 0, from exactly 4 points", (np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]),
+                                                               np.array([[20.0, 30.0], [120.0, 30.0], [120.0, 130.0], [20.0, 130.0]]))),
+        Contract("H[2, 2] >= 0 whatever sign the SVD gives (8 points)", (_XY8, _hom_pixels(_H_NEG, _XY8))),
+        Contract("noisy: the normalised DLT's answer", (_XY8, _hom_pixels(_H_NEG, _XY8) + _FIX.normal(0, 0.3, (8, 2)))),
+        Contract("Raises ValueError for n < 4", (_XY8[:3], _XY8[:3] * 2.0)),
+        Contract("Raises ValueError for bad shapes", (_XY8[:5], _XY8[:4])),
+        Contract("Raises ValueError for a degenerate configuration (three of four collinear)",
+                 (np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [0.0, 1.0]]), np.array([[1.0, 1.0], [3.0, 1.0], [5.0, 1.0], [1.0, 3.0]]))),
+        Contract("second-smallest singular value 1e-7 of the largest: above 1e-8, accepted", _quad_near(_DQ_IN)),
+        Contract("second-smallest singular value 1e-9 of the largest: at most 1e-8, raises ValueError", _quad_near(_DQ_OUT)),
+        Contract("1e-8 ratio, inputs scaled by 1e3: still accepted", tuple(1e3 * a for a in _quad_near(_DQ_IN))),
+        Contract("1e-8 ratio, inputs scaled by 1e-3: still raises", tuple(1e-3 * a for a in _quad_near(_DQ_OUT))),
+    ],
+    "calibrate_line": [
+        Contract("three marks are enough", (np.array([0.0, 1.0, 2.0]), np.array([1.0, 2.3 / 1.3, 5.0 / 1.6]))),
+        Contract("Raises ValueError for n < 3", (np.array([0.0, 1.0]), np.array([1.0, 2.0]))),
+        Contract("Raises ValueError for mismatched lengths", (np.array([0.0, 1.0, 2.0, 3.0]), np.array([1.0, 2.0, 3.0]))),
+        Contract("Raises ValueError for a degenerate set: two distinct marks", (np.array([1.0, 1.0, 2.0]), np.array([3.0, 3.0, 4.0]))),
+        Contract("two marks nearly coincident, singular-value ratio 1e-7: above 1e-8, accepted", _line_near(_DL_IN)),
+        Contract("singular-value ratio 1e-9: at most 1e-8, raises ValueError", _line_near(_DL_OUT)),
+        Contract("1e-8 ratio, marks in mm (x 1e3): accepted", tuple(1e3 * a for a in _line_near(_DL_IN))),
+        Contract("1e-8 ratio, scaled by 1e-3: raises", tuple(1e-3 * a for a in _line_near(_DL_OUT))),
+    ],
+    "backproject_ray": [
+        Contract("C (3,), unit D (N, 3) pointing forward, for a negative P", (-5.0 * _P0, _UV15[:4])),
+        Contract("Raises ValueError if P[:, :3] is singular", (_AFFINE, np.array([[1.0, 2.0]]))),
+        Contract("smallest singular value 1e-11 of the largest: above 1e-12, accepted", (_diag_camera(1e-11), np.array([[0.5, 0.25]]))),
+        Contract("smallest singular value 1e-13 of the largest: at most 1e-12, raises ValueError", (_diag_camera(1e-13), np.array([[0.5, 0.25]]))),
+    ],
+    "backproject_to_plane": [
+        Contract("points on the plane; the normal need not be unit", (_P0, _pixels(_P0, _shifted_plane(_X15[:4], 0.0)), [0.0, 0.0, -2.0, 0.0])),
+        Contract("an intersection behind the camera is returned", (np.eye(3, 4), np.array([[0.1, 0.2]]), [0.0, 0.0, 1.0, 1.0])),
+        Contract("Raises ValueError if the optical centre is on the plane", (_P0, _UV15[:3], [1.0, 0.0, 0.0, -4.0])),
+        Contract("centre 1e-10 off the plane: above 1e-12 |n| (1 + |C|), returned", (np.eye(3, 4), np.array([[0.1, 0.2]]), [0.0, 0.0, 1.0, 1e-10])),
+        Contract("centre 1e-14 off the plane: at most 1e-12 |n| (1 + |C|), raises ValueError", (np.eye(3, 4), np.array([[0.1, 0.2]]), [0.0, 0.0, 1.0, 1e-14])),
+        Contract("centre test relative to |n| (1e-12 |n|, n scaled by 1e3): returned", (np.eye(3, 4), np.array([[0.1, 0.2]]), [0.0, 0.0, 1e3, 1e-7])),
+        Contract("ray with |n . d| = 1e-10 |n|: above 1e-12, returned", (np.eye(3, 4), np.array([[1e-10, 0.0]]), [1.0, 0.0, 0.0, -1.0])),
+        Contract("ray with |n . d| = 1e-13 |n|: at most 1e-12, parallel, raises ValueError", (np.eye(3, 4), np.array([[1e-13, 0.0]]), [1.0, 0.0, 0.0, -1.0])),
+        Contract("parallel test relative to |n| (1e-12 |n|, n = 1e-3): returned", (np.eye(3, 4), np.array([[1e-10, 0.0]]), [1e-3, 0.0, 0.0, -1e-3])),
+    ],
+}
+
+CHECKS = [Check(c.grade_id, c.function, c.cases, c.compare, c.forbid, CONTRACTS.get(c.function, ())) for c in CHECKS]
