@@ -10,7 +10,7 @@ coplanar points, inseparable k1/k2, empty image) the student's function must rai
 """
 import numpy as np
 
-from autograder.checks import Check, allclose, custom, short, up_to_sign
+from autograder.checks import Check, Contract, allclose, custom, short, up_to_sign
 
 FORBID_CV = ("cv2.projectPoints", "cv2.undistortPoints", "cv2.initUndistortRectifyMap",
              "cv2.undistort", "cv2.undistortImagePoints", "cv2.calibrateCamera")
@@ -272,3 +272,189 @@ CHECKS = [
     Check(grade_id="test_undistort_rectify_map", function="undistort_rectify_map", cases=_cases_map,
           compare=allclose(rtol=0, atol=1e-3), forbid=FORBID_CV),
 ]
+
+
+# ----------------------------------------------------------------- contract tables (fixed cases, every run)
+# One fixed case per contract sentence of each docstring, drawn in every grading run before the random ones.
+# Near a stated threshold: one case just inside and one just outside (a factor of 10 each way), found here by
+# bisection on a fixed configuration, also for a rescaled input where an absolute test would differ.
+_FIX = np.random.default_rng(40400)
+_XY6 = _FIX.uniform(-0.7, 0.7, (6, 2))
+_D5 = np.array([-0.28, 0.09, 0.002, -0.003, 0.02])
+_K0 = np.array([[800.0, 2.5, 320.0], [0.0, 780.0, 240.0], [0.0, 0.0, 1.0]])
+_R0, _t0 = _look_at([1.0, -0.5, -6.0], [0.0, 0.0, 0.0])
+
+
+def _bad_dists(sentence):
+    return [(sentence + " (%d coefficients)" % len(d), d) for d in ([0.1, 0.2, 0.3], [0.1, 0.0, 0.0, 0.0, 0.0, 0.0], [0.1])]
+
+
+def _rac_scene(eps, scale=1.0, n=12):
+    """n points on the plane z = 0 moved off it by eps * a fixed pattern (world scaled by scale), exact pixels."""
+    X = np.column_stack([_FIX_RAC[:n, :2], eps * np.cos(np.arange(n) * 2.3)]) * scale
+    R, t = _look_at(np.array([3.0, -2.0, 4.5]) * scale, [0.0, 0.0, 0.0])
+    return X, _project(X, R, t, _K_RAC), _K_RAC[:2, 2].copy()
+
+
+_FIX_RAC = _FIX.uniform(-1.0, 1.0, (20, 3))
+_K_RAC = np.array([[820.0, 1.0, 330.0], [0.0, 800.0, 250.0], [0.0, 0.0, 1.0]])
+
+
+def _rac_ratio(eps, scale=1.0):
+    X, uv, pp = _rac_scene(eps, scale)
+    Pm = np.column_stack([X, np.ones(len(X))])
+    off = uv - pp
+    s = np.linalg.svd(np.hstack([off[:, 1:2] * Pm, -off[:, 0:1] * Pm]), compute_uv=False)
+    return s[6] / s[0]
+
+
+def _bisect(ratio, target, lo=1e-16, hi=1.0):
+    for _ in range(90):
+        mid = np.sqrt(lo * hi)
+        lo, hi = (mid, hi) if ratio(mid) < target else (lo, mid)
+    return hi
+
+
+_GRID = np.array([[0.5 * i - 2.25, 0.5 * j - 1.75, 0.0] for j in range(8) for i in range(10)])
+
+
+def _ring(eps, scale=1.0):
+    """12 points on a circle of radius 1 whose radii vary by eps: k1, k2 separable only through eps."""
+    a = np.linspace(0.0, 6.0, 12)
+    rad = 1.0 + eps * np.cos(3.0 * a)
+    X = np.column_stack([rad * np.cos(a), rad * np.sin(a), np.zeros(12)]) * scale
+    K = np.array([[700.0, 0.5, 320.0], [0.0, 690.0, 240.0], [0.0, 0.0, 1.0]])
+    R, t = np.eye(3), np.array([0.0, 0.0, 5.0]) * scale
+    return X, _project(X, R, t, K, 0.1, 0.02)[None], K, R[None], t[None]
+
+
+def _ring_ratio(eps):
+    X, _, K, R, t = _ring(eps)
+    xy = X[:, :2] / 5.0
+    off = xy @ K[:2, :2].T
+    rr = np.sum(xy * xy, axis=1)
+    D = np.vstack([np.column_stack([off[:, j] * rr, off[:, j] * rr * rr]) for j in range(2)])
+    s = np.linalg.svd(D, compute_uv=False)
+    return s[-1] / s[0]
+
+
+_RAC_IN, _RAC_OUT = _bisect(_rac_ratio, 1e-8), _bisect(_rac_ratio, 1e-10)
+_RAC_IN3 = _bisect(lambda e: _rac_ratio(e, 1e-3), 1e-8)
+_RAC_OUT3 = _bisect(lambda e: _rac_ratio(e, 1e-3), 1e-10)
+_RING_IN, _RING_OUT = _bisect(_ring_ratio, 1e-9), _bisect(_ring_ratio, 1e-11)
+
+
+def _tsai_case(n, behind=False, plane=False, k=(0.0, 0.0)):
+    X = _FIX_RAC[:n].copy()
+    if plane:
+        X[:, 1] = 0.3
+    R, t = _look_at([4.0, -3.0, 2.5], [0.3, 0.2, 0.1])
+    if behind:
+        t = -t - 2.0 * (R @ X.mean(axis=0))       # every point at negative depth
+    return X, _project(X, R, t, _K_RAC, *k), _K_RAC[:2, 2].copy()
+
+
+def _zhang_views(V, k=(-0.2, 0.1)):
+    poses = [_look_at(np.array([0.5 * i, -0.3 * i, -6.0]), [0.0, 0.0, 0.0]) for i in range(V)]
+    Rs = np.array([p[0] for p in poses])
+    ts = np.array([p[1] for p in poses])
+    return Rs, ts, np.array([_project(_GRID, R, t, _K0, *k) for R, t in poses])
+
+
+_ZR, _ZT, _ZOBS = _zhang_views(2)
+
+CONTRACTS = {
+    "distort_normalized": [
+        Contract("5 coefficients (k1, k2, p1, p2, k3), OpenCV's order", (_XY6, _D5)),
+        Contract("4 coefficients: k3 = 0", (_XY6, _D5[:4])),
+        Contract("k3 multiplies r^6", (_XY6, [0.0, 0.0, 0.0, 0.0, 0.3])),
+        Contract("p1 alone: 2 p1 x y and p1 (r^2 + 2 y^2)", (_XY6, [0.0, 0.0, 0.02, 0.0])),
+        Contract("p2 alone: p2 (r^2 + 2 x^2) and 2 p2 x y", (_XY6, [0.0, 0.0, 0.0, 0.02])),
+        Contract("(N, 2) for one point", (_XY6[:1], _D5)),
+    ] + [Contract(*c) for c in ((sen, (_XY6, d)) for sen, d in _bad_dists("Raises ValueError if dist does not have 4 or 5 entries"))],
+    "distortion_jacobian": [
+        Contract("J[i, a, b] = d(x_d, y_d)[a] / d(x, y)[b], 5 coefficients", (_XY6, _D5)),
+        Contract("4 coefficients", (_XY6, _D5[:4])),
+        Contract("tangential terms only", (_XY6, [0.0, 0.0, 0.03, -0.02])),
+        Contract("k3 only", (_XY6, [0.0, 0.0, 0.0, 0.0, 0.4])),
+    ] + [Contract(*c) for c in ((sen, (_XY6, d)) for sen, d in _bad_dists("Raises ValueError if dist does not have 4 or 5 entries"))],
+    "undistort_fixed_point": [
+        Contract("iterations = 0 returns the input", (_XY6, _D5, 0)),
+        Contract("one iteration, from x_d, both coordinates from the old x, y", (_XY6, _D5, 1)),
+        Contract("OpenCV's default: 5 iterations", (_XY6 * 0.8, _D5)),
+        Contract("4 coefficients", (_XY6 * 0.8, _D5[:4], 5)),
+        Contract("guard L < 0 at the second step: back to x_d and stop iterating that point", (np.array([[0.9, 0.3], [0.2, 0.1]]), [-1.0, 0.0, 0.0, 0.0], 3)),
+        Contract("not converged: the iterate after the given count (2-cycle)", (np.array([[1.6, 0.9]]), [0.9, 0.0, 0.0, 0.0], 6)),
+        Contract("Raises ValueError for a negative iteration count", (_XY6, _D5, -1)),
+        Contract("Raises ValueError for a non-integer iteration count", (_XY6, _D5, 2.5)),
+    ] + [Contract(*c) for c in ((sen, (_XY6, d, 5)) for sen, d in _bad_dists("Raises ValueError for a bad dist length"))],
+    "undistort_newton": [
+        Contract("converged points: distort(xy) = x_d, ok True", (_distort_plain(_XY6, _D5), _D5)),
+        Contract("strong pincushion: converges where the fixed point diverges", (_distort_plain(_XY6 * 1.6, [0.8, 0, 0, 0]), [0.8, 0.0, 0.0, 0.0])),
+        Contract("beyond the fold of a barrel lens: NaN and ok False", (np.array([[0.2, 0.1], [0.9, 0.0], [0.0, -0.75]]), [-0.4, 0.0, 0.0, 0.0])),
+        Contract("|det J| < 1e-14 at the start (the fold itself): failed, NaN", (np.array([[2.0 / 3.0, 0.0], [0.2, 0.1]]), [-1.0 / 3.0, 0.0, 0.0, 0.0])),
+        Contract("a point already converged at the start (||F|| <= tol) is ok", (np.zeros((2, 2)), [0.3, 0.1, 0.0, 0.0])),
+        Contract("max_iter = 0: only points converged at the start are ok", (np.array([[0.5, 0.3], [0.0, 0.0]]), [0.8, 0.0, 0.0, 0.0], 1e-12, 0)),
+        Contract("max_iter: not converged within 2 iterations: ok False, NaN", (np.array([[1.5, 0.9]]), [0.8, 0.0, 0.0, 0.0], 1e-12, 2)),
+        Contract("tol: converged when ||F|| <= tol (tol = 1e-4 stops early)", (np.array([[1.5, 0.9], [0.3, -0.2]]), [0.8, 0.0, 0.0, 0.0], 1e-4, 50)),
+    ] + [Contract(*c) for c in ((sen, (_XY6, d)) for sen, d in _bad_dists("Raises ValueError if dist does not have 4 or 5 entries"))],
+    "project_points": [
+        Contract("pixels with the full K, skew multiplying y_d", (_FIX_RAC[:6], _R0, _t0, _K0, _D5)),
+        Contract("4 coefficients", (_FIX_RAC[:6], _R0, _t0, _K0, _D5[:4])),
+        Contract("depths between 0 and 1 are in front", (np.array([[0.1, 0.05, 0.5], [1e-9, 0.0, 1e-9]]), np.eye(3), np.zeros(3), _K0, [0.01, 0.0, 0.0, 0.0])),
+        Contract("Raises ValueError if a point has Z_c <= 0: Z_c = 0 exactly (never NaN)", (np.array([[0.0, 0.0, 1.0], [0.3, 0.1, 0.0]]), np.eye(3), np.zeros(3), _K0, _D5)),
+        Contract("Raises ValueError if a point has Z_c <= 0: Z_c = 0 at the optical centre", (np.zeros((1, 3)), np.eye(3), np.zeros(3), _K0, _D5)),
+        Contract("Raises ValueError if a point has Z_c <= 0: behind the camera", (np.array([[0.0, 0.0, 1.0], [0.0, 0.0, -1e-9]]), np.eye(3), np.zeros(3), _K0, _D5)),
+        Contract("Raises ValueError if a point has Z_c <= 0: behind, with R and t", (np.array([[0.0, 0.0, -9.0]]), np.eye(3), np.array([0.0, 0.0, 2.0]), _K0, _D5)),
+    ] + [Contract(*c) for c in ((sen, (_FIX_RAC[:6], _R0, _t0, _K0, d)) for sen, d in _bad_dists("Raises ValueError if dist does not have 4 or 5 entries"))],
+    "radial_alignment_matrix": [
+        Contract("row i: ((v_i - v0) P_i, -(u_i - u0) P_i)", (np.array([[1.0, 2.0, 3.0]]), np.array([[330.0, 260.0]]), [320.0, 240.0])),
+        Contract("several points", (_FIX_RAC[:5], _FIX.uniform(0, 640, (5, 2)), [300.0, 250.0])),
+        Contract("Raises ValueError if X_world and uv do not have the same number of points", (_FIX_RAC[:5], _FIX.uniform(0, 640, (4, 2)), [320.0, 240.0])),
+    ],
+    "solve_radial_alignment": [
+        Contract("unit n, exactly 8 points", _tsai_case(8, k=(-0.2, 0.05))),
+        Contract("Raises ValueError if N < 8", _tsai_case(7)),
+        Contract("Raises ValueError for coplanar points (s_7 <= 1e-9 s_1)", _tsai_case(15, plane=True)),
+        Contract("points 1e-8 s_1 off coplanar: s_7 above 1e-9 s_1, unique", _rac_scene(_RAC_IN)),
+        Contract("s_7 = 1e-10 s_1: at most 1e-9 s_1, raises ValueError", _rac_scene(_RAC_OUT)),
+        Contract("world in km (x 1e-3): s_7 = 1e-8 s_1, above 1e-9 s_1, unique", _rac_scene(_RAC_IN3, 1e-3)),
+        Contract("world in km (x 1e-3): s_7 = 1e-10 s_1, at most 1e-9 s_1, raises", _rac_scene(_RAC_OUT3, 1e-3)),
+    ],
+    "tsai_calibrate": [
+        Contract("exact camera from distortion-free data, 8 points", _tsai_case(8)),
+        Contract("radial distortion: R, t_x, t_y and the ratios exact", _tsai_case(30, k=(-0.3, 0.1))),
+        Contract("ValueError from solve_radial_alignment: coplanar", _tsai_case(15, plane=True)),
+        Contract("ValueError from solve_radial_alignment: 7 points", _tsai_case(7)),
+        Contract("Raises ValueError if no camera with beta > 0 and t_z > 0 fits (points behind)", _tsai_case(20, behind=True)),
+    ],
+    "zhang_linear_k": [
+        Contract("(k1, k2) from one view", (_GRID, _ZOBS[:1], _K0, _ZR[:1], _ZT[:1])),
+        Contract("two views, full K with skew", (_GRID, _ZOBS, _K0, _ZR, _ZT)),
+        Contract("model in mm (X and t x 1e3): the same k", (1e3 * _GRID, _ZOBS, _K0, _ZR, 1e3 * _ZT)),
+        Contract("Raises ValueError on inconsistent view counts", (_GRID, _ZOBS, _K0, _ZR[:1], _ZT)),
+        Contract("Raises ValueError for points behind a camera (second view)", (_GRID, _ZOBS, _K0, _ZR, _ZT * [[1.0], [-1.0]])),
+        Contract("Raises ValueError for points behind a camera: Z_c = 0 exactly", (_GRID, _ZOBS[:1], _K0, np.eye(3)[None], np.zeros((1, 3)))),
+        Contract("Raises ValueError for inseparable k1, k2: every point at one radius", _ring(0.0)),
+        Contract("radii spread: smallest singular value 1e-9 of the largest, above 1e-10, accepted", _ring(_RING_IN)),
+        Contract("radii spread: smallest singular value 1e-11 of the largest, at most 1e-10, raises", _ring(_RING_OUT)),
+        Contract("1e-10 ratio, model in mm (x 1e3): accepted", _ring(_RING_IN, 1e3)),
+        Contract("1e-10 ratio, model in mm (x 1e3): raises", _ring(_RING_OUT, 1e3)),
+    ],
+    "undistort_rectify_map": [
+        Contract("K_new = None means K; (height, width) float32 maps", (_K0 / [[10.0], [10.0], [1.0]] + [[0, 0, 0], [0, 0, 0], [0, 0, 0.0]], _D5, (40, 30))),
+        Contract("K_new given, with skew: inverted in full", (np.array([[90.0, 0.5, 20.0], [0.0, 95.0, 14.0], [0.0, 0.0, 1.0]]), _D5, (41, 29),
+                                                           np.array([[80.0, 1.0, 21.0], [0.0, 85.0, 15.0], [0.0, 0.0, 1.0]]))),
+        Contract("image_size is (width, height): a 1-pixel-high image", (np.array([[90.0, 0.0, 20.0], [0.0, 95.0, 0.0], [0.0, 0.0, 1.0]]), _D5, (40, 1))),
+        Contract("Raises ValueError if width is not positive", (np.eye(3), [0.1, 0, 0, 0], (0, 10))),
+        Contract("Raises ValueError if height is not positive", (np.eye(3), [0.1, 0, 0, 0], (10, -2))),
+    ] + [Contract(*c) for c in ((sen, (np.eye(3), d, (8, 6))) for sen, d in _bad_dists("Raises ValueError if dist does not have 4 or 5 entries"))],
+}
+
+# flipping r1, r2, t_x, t_y negates A_u and A_v, hence beta, exactly: a second negative beta needs beta = 0 exactly
+UNREACHED_BRANCHES = {
+    "tsai_calibrate": "the loop ends without `break` only if beta <= 0 after the sign flip, which negates beta "
+                      "exactly: that needs beta = 0 to the last bit, which no data produce",
+}
+
+CHECKS = [Check(c.grade_id, c.function, c.cases, c.compare, c.forbid, CONTRACTS.get(c.function, ())) for c in CHECKS]
