@@ -250,6 +250,40 @@ def _tsai_compare(expected, got, args):
     return True, ""
 
 
+def _zhang_system(args):
+    X, obs, K, Rs, ts = (np.asarray(a, float) for a in args)
+    X = X.reshape(-1, 3)
+    rows, rhs = [], []
+    for o, R, t in zip(obs.reshape(-1, len(X), 2), Rs.reshape(-1, 3, 3), ts.reshape(-1, 3)):
+        Xc = X @ R.T + t
+        xy = Xc[:, :2] / Xc[:, 2:3]
+        off = xy @ K[:2, :2].T
+        rr = np.sum(xy * xy, axis=1)
+        for j in range(2):
+            rows.append(np.column_stack([off[:, j] * rr, off[:, j] * rr * rr]))
+            rhs.append(o[:, j] - off[:, j] - K[j, 2])
+    return np.vstack(rows), np.concatenate(rhs)
+
+
+def _zhang_compare(expected, got, args):
+    """Equal to the reference's (k1, k2); or, where D is nearly rank-deficient (just inside the 1e-10 threshold, the
+    answer is then fixed only to round-off divided by s_2/s_1), a least-squares solution as good as the reference's."""
+    ok, msg = allclose(rtol=1e-7, atol=1e-8)(expected, got, args)
+    if ok:
+        return True, ""
+    g = np.asarray(got, float)
+    if g.shape != (2,) or not np.all(np.isfinite(g)):
+        return False, msg
+    D, d = _zhang_system(args)
+    s = np.linalg.svd(D, compute_uv=False)
+    if s[-1] > 1e-6 * s[0]:
+        return False, msg                      # well conditioned: the value itself is the contract
+    r_e, r_g = np.linalg.norm(D @ np.asarray(expected, float) - d), np.linalg.norm(D @ g - d)
+    if r_g <= r_e * (1 + 1e-6) + 1e-9 * np.linalg.norm(d):
+        return True, ""
+    return False, msg + " (and its residual %.3g exceeds the least-squares one %.3g)" % (r_g, r_e)
+
+
 CHECKS = [
     Check(grade_id="test_distort_normalized", function="distort_normalized", cases=_cases_distort,
           compare=allclose(rtol=1e-10, atol=1e-12), forbid=FORBID_CV),
@@ -268,7 +302,7 @@ CHECKS = [
     Check(grade_id="test_tsai_calibrate", function="tsai_calibrate", cases=_cases_tsai,
           compare=custom(_tsai_compare), forbid=("cv2.calibrateCamera",)),
     Check(grade_id="test_zhang_linear_k", function="zhang_linear_k", cases=_cases_zhang_k,
-          compare=allclose(rtol=1e-7, atol=1e-8), forbid=("cv2.calibrateCamera",)),
+          compare=custom(_zhang_compare), forbid=("cv2.calibrateCamera",)),
     Check(grade_id="test_undistort_rectify_map", function="undistort_rectify_map", cases=_cases_map,
           compare=allclose(rtol=0, atol=1e-3), forbid=FORBID_CV),
 ]
