@@ -10,7 +10,7 @@ import functools
 
 import numpy as np
 
-from autograder.checks import Check, Contract, allclose, custom, equal, up_to_scale
+from autograder.checks import Check, Contract, allclose, custom, equal, short, up_to_scale
 from camgeo.scenes import random_rotation
 
 EXACT = allclose(rtol=1e-9, atol=1e-9)
@@ -227,6 +227,16 @@ def _cases_calibrate_dlt_m34(rng):
     return cases
 
 
+def _compare_line(expected, got, args):
+    """Unit Frobenius norm (the docstring's contract), then equal to the reference up to sign."""
+    g = np.asarray(got, dtype=float)
+    if g.shape != (2, 2) or not np.all(np.isfinite(g)):
+        return False, "expected a finite 2x2 H1, got %s" % short(got)
+    if abs(np.linalg.norm(g) - 1.0) > 1e-9:
+        return False, "H1 must have unit Frobenius norm (got %.6g)" % np.linalg.norm(g)
+    return up_to_scale(atol=1e-7)(expected, got, args)
+
+
 # ----------------------------------------------------------------- section 4: decomposition
 def _cases_decompose(rng):
     cases = []
@@ -319,7 +329,7 @@ CHECKS = [
     Check("test_decompose_closed_form", "decompose_closed_form", _cases_closed_form, DECOMPOSED, forbid=DECOMPOSERS),
     Check("test_homography_dlt", "homography_dlt", _cases_homography, allclose(rtol=1e-6, atol=1e-8),
           forbid=HOMOGRAPHY_ESTIMATORS),
-    Check("test_calibrate_line", "calibrate_line", _cases_calibrate_line, up_to_scale(atol=1e-7)),
+    Check("test_calibrate_line", "calibrate_line", _cases_calibrate_line, custom(_compare_line)),
     Check("test_backproject_ray", "backproject_ray", _cases_backproject_ray, allclose(rtol=1e-7, atol=1e-8)),
     Check("test_backproject_to_plane", "backproject_to_plane", _cases_backproject_to_plane,
           allclose(rtol=1e-7, atol=1e-7)),
@@ -350,11 +360,12 @@ def _diag_camera(ratio, middle=1.0, scale=1.0):
 
 def _near_singular(sentence):
     """Just inside / just outside the stated 1e-12 singular-value ratio, at scales 1, 1e-3, 1e3, and a case where a
-    relative determinant test (det A / s1^3 = middle * ratio) disagrees with the ratio."""
+    relative determinant test (det A / s1^3 = middle * ratio) disagrees with the ratio. With s = (1, 0.5, r), the
+    outside case r = 0.75e-12 also tells s3 <= 1e-12 s1 from s3 <= 1e-12 s2."""
     out = []
     for scale in (1.0, 1e-3, 1e3):
-        out.append(Contract(sentence + " (s3/s1 = 1e-11: just inside 1e-12, scale %g)" % scale, (_diag_camera(1e-11, 1.0, scale),)))
-        out.append(Contract(sentence + " (s3/s1 = 1e-13: just outside 1e-12, raise, scale %g)" % scale, (_diag_camera(1e-13, 1.0, scale),)))
+        out.append(Contract(sentence + " (s3/s1 = 1.4e-12: just above 1e-12, scale %g)" % scale, (_diag_camera(1.4e-12, 0.5, scale),)))
+        out.append(Contract(sentence + " (s3/s1 = 0.75e-12: just below 1e-12, raise, scale %g)" % scale, (_diag_camera(0.75e-12, 0.5, scale),)))
     out.append(Contract(sentence + " (s = (1, 1e-3, 1e-11): the ratio is above 1e-12 although det A / s1^3 = 1e-14)",
                         (_diag_camera(1e-11, 1e-3),)))
     return out
@@ -382,6 +393,20 @@ def _others_ratio(X):
     return float(np.min(sv[:, 3] / sv[:, 0]))
 
 
+def _others_s21(X):
+    c = X.mean(axis=0)
+    s = np.sqrt(3) / np.linalg.norm(X - c, axis=1).mean()
+    Xh = np.column_stack([s * (X - c), np.ones(len(X))])
+    sv = np.linalg.svd(np.stack([np.delete(Xh, i, axis=0) for i in range(len(X))]), compute_uv=False)
+    i = np.argmin(sv[:, 3] / sv[:, 0])
+    return float(sv[i, 1] / sv[i, 0])
+
+
+def _outside(threshold, s21):
+    """A ratio just below the threshold and above threshold * s2/s1: it tells 'ratio to s1' from 'ratio to s2'."""
+    return threshold * max(0.7, (1.0 + s21) / 2.0)
+
+
 def _eps_for_ratio(target):
     lo, hi = 1e-14, 1e-2          # the ratio grows linearly with eps
     for _ in range(80):
@@ -390,7 +415,8 @@ def _eps_for_ratio(target):
     return hi
 
 
-_EPS_IN, _EPS_OUT = _eps_for_ratio(1e-7), _eps_for_ratio(1e-9)
+_EPS_IN = _eps_for_ratio(3e-8)      # closer, noise-free data would already trip dlt_nullity's own 1e-8
+_EPS_OUT = _eps_for_ratio(_outside(1e-8, _others_s21(_plane_plus(1, _EPS_IN))))
 _PP_IN, _PP_OUT = _plane_plus(1, _EPS_IN), _plane_plus(1, _EPS_OUT)
 _PLANE15 = _plane_plus(0)
 _PP1, _PP2 = _plane_plus(1), _plane_plus(2)
@@ -408,7 +434,7 @@ def _ratio_line(delta):
         return np.sqrt(1.0) / np.abs(v - c).mean() * (v - c)
     a, b = n1(x), n1(u)
     s = np.r_[np.linalg.svd(np.column_stack([a, np.ones(3), -b * a, -b]), compute_uv=False), 0.0]
-    return s[-2] / s[0]
+    return s[-2] / s[0] if not _S21 else s[1] / s[0]
 
 
 def _delta_for(target, ratio, lo=1e-16, hi=1e-1):
@@ -436,11 +462,32 @@ def _ratio_quad(delta):
     M[0::2, 0:3], M[0::2, 6:9] = a, -b[:, 0:1] * a
     M[1::2, 3:6], M[1::2, 6:9] = a, -b[:, 1:2] * a
     s = np.r_[np.linalg.svd(M, compute_uv=False), 0.0]
-    return s[-2] / s[0]
+    return s[-2] / s[0] if not _S21 else s[1] / s[0]
 
 
-_DL_IN, _DL_OUT = _delta_for(1e-7, _ratio_line), _delta_for(1e-9, _ratio_line)
-_DQ_IN, _DQ_OUT = _delta_for(1e-7, _ratio_quad), _delta_for(1e-9, _ratio_quad)
+_S21 = False
+_DL_IN, _DQ_IN = _delta_for(1.4e-8, _ratio_line), _delta_for(1.4e-8, _ratio_quad)
+_S21 = True
+_line_s21, _quad_s21 = _ratio_line(_DL_IN), _ratio_quad(_DQ_IN)
+_S21 = False
+_DL_OUT = _delta_for(_outside(1e-8, _line_s21), _ratio_line)
+_DQ_OUT = _delta_for(_outside(1e-8, _quad_s21), _ratio_quad)
+
+
+def _dlt_spectrum(X, uv):
+    def nrm(p):
+        c = p.mean(axis=0)
+        return np.sqrt(p.shape[1]) / np.linalg.norm(p - c, axis=1).mean() * (p - c)
+    Xh = np.column_stack([nrm(X), np.ones(len(X))])
+    un = nrm(uv)
+    A = np.zeros((2 * len(X), 12))
+    A[0::2, 0:4], A[0::2, 8:12] = Xh, -un[:, 0:1] * Xh
+    A[1::2, 4:8], A[1::2, 8:12] = Xh, -un[:, 1:2] * Xh
+    return np.linalg.svd(A, compute_uv=False)
+
+
+_SPEC = _dlt_spectrum(_X15, _UV15 + _NOISE15)
+_RTOL_K = 1.001 * _SPEC[9] / _SPEC[0]          # counts s10, s11, s12 as zero against s1 (not against s2)
 _H_NEG = np.array([[-1.1, 0.2, 5.0], [0.1, -0.9, 3.0], [0.001, 0.002, -1.0]])     # H22 < 0 as given: any sign is the same H
 
 
@@ -450,6 +497,7 @@ def _hom_pixels(H, xy):
 
 
 _XY8 = _FIX.uniform(-50.0, 50.0, (8, 2))
+_SHIFTED = np.column_stack([np.eye(3), [0.0, 0.0, 9.0]])       # P = [I | t], centre (0, 0, -9)
 
 CONTRACTS = {
     "intrinsics_from_skew_angle": [
@@ -501,6 +549,10 @@ CONTRACTS = {
                  (np.array([[1000.0, 0.0], [1000.0, 1.5e-7], [1000.0, -1.5e-7]]),)),
         Contract("mean distance 1e-11 at |c| = 1000: at most 1e-12 (1 + |c|) (relative, not absolute), raises ValueError",
                  (np.array([[1000.0, 0.0], [1000.0, 1.5e-11], [1000.0, -1.5e-11]]),)),
+        Contract("mean distance 1.4e-12 (1 + |c|) at |c| = 0.5: just above 1e-12 (1 + |c|), accepted",
+                 (np.array([[0.5, 0.0], [0.5, 3.15e-12], [0.5, -3.15e-12]]),)),
+        Contract("mean distance 0.75e-12 (1 + |c|) at |c| = 0.5: at most 1e-12 (1 + |c|), raises ValueError",
+                 (np.array([[0.5, 0.0], [0.5, 1.6875e-12], [0.5, -1.6875e-12]]),)),
         Contract("mean distance 1e-13 at |c| = 0.5: at most 1e-12 (1 + |c|), raises ValueError",
                  (np.array([[0.5, 0.0], [0.5, 1.5e-13], [0.5, -1.5e-13]]),)),
     ],
@@ -516,6 +568,7 @@ CONTRACTS = {
         Contract("3 points: 6", (_X15[:3], _UV15[:3])),
         Contract("rtol: zero when <= rtol * the largest (rtol = 1e-2 on noisy data)", (_X15, _UV15 + _NOISE15, 1e-2)),
         Contract("rtol: a large rtol counts more zeros", (_X15, _UV15 + _NOISE15, 0.3)),
+        Contract("rtol times the largest singular value (not the second): rtol just above s10/s1", (_X15, _UV15 + _NOISE15, _RTOL_K)),
         Contract("scale: world in mm, pixels scaled (normalised, so the same count)", (1e3 * _PP1, 1e-3 * _pixels(_P0, _PP1))),
     ],
     "calibrate_dlt": [
@@ -530,13 +583,13 @@ CONTRACTS = {
         Contract("Raises ValueError for all points but one on a plane: noisy, unnormalised", (_PP1, _pixels(_P0, _PP1) + _NOISE15, False)),
         Contract("Raises ValueError for all points but one on a plane: world in mm", (1e3 * _PP1, _pixels(_P0, _PP1) + _NOISE15, True)),
         Contract("a plane plus two points is not degenerate", (_PP2, _pixels(_P0, _PP2) + _NOISE15, True)),
-        Contract("plane plus one point moved off its plane: s_4 = 1e-7 s_1 of the others, above 1e-8 (noise-free)",
+        Contract("plane plus one point moved off its plane: s_4 = 3e-8 s_1 of the others, above 1e-8 (noise-free)",
                  (_PP_IN, _pixels(_P0, _PP_IN), True)),
-        Contract("plane plus one point: s_4 = 1e-9 s_1 of the others, at most 1e-8: raise (noisy pixels)",
+        Contract("plane plus one point: s_4 just below 1e-8 s_1 of the others (and above 1e-8 s_2): raise (noisy pixels)",
                  (_PP_OUT, _pixels(_P0, _PP_OUT) + _NOISE15, True)),
-        Contract("s_4 = 1e-7 s_1 of the others, above 1e-8, world scaled by 1e-3 (normalised first): accepted",
+        Contract("s_4 = 3e-8 s_1 of the others, above 1e-8, world scaled by 1e-3 (normalised first): accepted",
                  (1e-3 * _PP_IN, _pixels(_P0, _PP_IN), True)),
-        Contract("s_4 = 1e-9 s_1 at most 1e-8, world scaled by 1e-3: raise", (1e-3 * _PP_OUT, _pixels(_P0, _PP_OUT) + _NOISE15, True)),
+        Contract("s_4 just below 1e-8 s_1, world scaled by 1e-3: raise", (1e-3 * _PP_OUT, _pixels(_P0, _PP_OUT) + _NOISE15, True)),
     ],
     "calibrate_dlt_m34": [
         Contract("P[2, 3] = 1, noise-free", (_X15, _UV15)),
@@ -545,8 +598,8 @@ CONTRACTS = {
         Contract("Raises ValueError for fewer than 6 points", (_X15[:5], _UV15[:5])),
         Contract("Raises ValueError for dlt_nullity > 1 (coplanar)", (_PLANE15, _pixels(_P0, _PLANE15))),
         Contract("Raises ValueError wherever calibrate_dlt does: a plane plus one point, noisy", (_PP1, _pixels(_P0, _PP1) + _NOISE15)),
-        Contract("s_4 <= 1e-8 s_1 of the other points: raise (s_4 = 1e-9 s_1, noisy)", (_PP_OUT, _pixels(_P0, _PP_OUT) + _NOISE15)),
-        Contract("s_4 = 1e-7 s_1 of the other points, above 1e-8: a camera (noise-free)", (_PP_IN, _pixels(_P0, _PP_IN))),
+        Contract("s_4 <= 1e-8 s_1 of the other points: raise (just below, noisy)", (_PP_OUT, _pixels(_P0, _PP_OUT) + _NOISE15)),
+        Contract("s_4 = 3e-8 s_1 of the other points, above 1e-8: a camera (noise-free)", (_PP_IN, _pixels(_P0, _PP_IN))),
     ],
     "decompose_rq": [
         Contract("K[2, 2] = 1, det R = +1 for a negative P", (-0.002 * _P0,)),
@@ -567,8 +620,8 @@ CONTRACTS = {
         Contract("Raises ValueError for bad shapes", (_XY8[:5], _XY8[:4])),
         Contract("Raises ValueError for a degenerate configuration (three of four collinear)",
                  (np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [0.0, 1.0]]), np.array([[1.0, 1.0], [3.0, 1.0], [5.0, 1.0], [1.0, 3.0]]))),
-        Contract("second-smallest singular value 1e-7 of the largest: above 1e-8, accepted", _quad_near(_DQ_IN)),
-        Contract("second-smallest singular value 1e-9 of the largest: at most 1e-8, raises ValueError", _quad_near(_DQ_OUT)),
+        Contract("second-smallest singular value 1.4e-8 of the largest: above 1e-8, accepted", _quad_near(_DQ_IN)),
+        Contract("second-smallest singular value just below 1e-8 of the largest (above 1e-8 of the second): raises ValueError", _quad_near(_DQ_OUT)),
         Contract("1e-8 ratio, inputs scaled by 1e3: still accepted", tuple(1e3 * a for a in _quad_near(_DQ_IN))),
         Contract("1e-8 ratio, inputs scaled by 1e-3: still raises", tuple(1e-3 * a for a in _quad_near(_DQ_OUT))),
     ],
@@ -577,16 +630,16 @@ CONTRACTS = {
         Contract("Raises ValueError for n < 3", (np.array([0.0, 1.0]), np.array([1.0, 2.0]))),
         Contract("Raises ValueError for mismatched lengths", (np.array([0.0, 1.0, 2.0, 3.0]), np.array([1.0, 2.0, 3.0]))),
         Contract("Raises ValueError for a degenerate set: two distinct marks", (np.array([1.0, 1.0, 2.0]), np.array([3.0, 3.0, 4.0]))),
-        Contract("two marks nearly coincident, singular-value ratio 1e-7: above 1e-8, accepted", _line_near(_DL_IN)),
-        Contract("singular-value ratio 1e-9: at most 1e-8, raises ValueError", _line_near(_DL_OUT)),
+        Contract("two marks nearly coincident, singular-value ratio 1.4e-8: above 1e-8, accepted", _line_near(_DL_IN)),
+        Contract("singular-value ratio just below 1e-8 (above 1e-8 of the second largest): raises ValueError", _line_near(_DL_OUT)),
         Contract("1e-8 ratio, marks in mm (x 1e3): accepted", tuple(1e3 * a for a in _line_near(_DL_IN))),
         Contract("1e-8 ratio, scaled by 1e-3: raises", tuple(1e-3 * a for a in _line_near(_DL_OUT))),
     ],
     "backproject_ray": [
         Contract("C (3,), unit D (N, 3) pointing forward, for a negative P", (-5.0 * _P0, _UV15[:4])),
         Contract("Raises ValueError if P[:, :3] is singular", (_AFFINE, np.array([[1.0, 2.0]]))),
-        Contract("smallest singular value 1e-11 of the largest: above 1e-12, accepted", (_diag_camera(1e-11), np.array([[0.5, 0.25]]))),
-        Contract("smallest singular value 1e-13 of the largest: at most 1e-12, raises ValueError", (_diag_camera(1e-13), np.array([[0.5, 0.25]]))),
+        Contract("smallest singular value 1.4e-12 of the largest: above 1e-12, accepted", (_diag_camera(1.4e-12, 0.5), np.array([[0.5, 0.25]]))),
+        Contract("smallest singular value 0.75e-12 of the largest: at most 1e-12, raises ValueError", (_diag_camera(0.75e-12, 0.5), np.array([[0.5, 0.25]]))),
     ],
     "backproject_to_plane": [
         Contract("points on the plane; the normal need not be unit", (_P0, _pixels(_P0, _shifted_plane(_X15[:4], 0.0)), [0.0, 0.0, -2.0, 0.0])),
@@ -598,6 +651,12 @@ CONTRACTS = {
         Contract("ray with |n . d| = 1e-10 |n|: above 1e-12, returned", (np.eye(3, 4), np.array([[1e-10, 0.0]]), [1.0, 0.0, 0.0, -1.0])),
         Contract("ray with |n . d| = 1e-13 |n|: at most 1e-12, parallel, raises ValueError", (np.eye(3, 4), np.array([[1e-13, 0.0]]), [1.0, 0.0, 0.0, -1.0])),
         Contract("parallel test relative to |n| (1e-12 |n|, n = 1e-3): returned", (np.eye(3, 4), np.array([[1e-10, 0.0]]), [1e-3, 0.0, 0.0, -1e-3])),
+        Contract("centre 1.05e-12 |n| (1 + |C|) off the plane, |C| = 9, |n| = 1e3: above 1e-12, returned",
+                 (_SHIFTED, np.array([[0.1, 0.2]]), [0.0, 0.0, 1e3, 9000.0 + 1.05e-8])),
+        Contract("centre 0.7e-12 |n| (1 + |C|) off the plane, |C| = 9, |n| = 1e3: at most 1e-12, raises ValueError",
+                 (_SHIFTED, np.array([[0.1, 0.2]]), [0.0, 0.0, 1e3, 9000.0 + 0.7e-8])),
+        Contract("|n . d| = 1.4e-12 |n| with |n| = 1e3: above 1e-12, returned", (np.eye(3, 4), np.array([[1.4e-12, 0.0]]), [1e3, 0.0, 0.0, -1e3])),
+        Contract("|n . d| = 0.7e-12 |n| with |n| = 1e3: at most 1e-12, raises ValueError", (np.eye(3, 4), np.array([[0.7e-12, 0.0]]), [1e3, 0.0, 0.0, -1e3])),
     ],
 }
 

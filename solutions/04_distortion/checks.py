@@ -334,12 +334,17 @@ _FIX_RAC = _FIX.uniform(-1.0, 1.0, (20, 3))
 _K_RAC = np.array([[820.0, 1.0, 330.0], [0.0, 800.0, 250.0], [0.0, 0.0, 1.0]])
 
 
-def _rac_ratio(eps, scale=1.0):
+def _rac_ratio(eps, scale=1.0, which=6):
     X, uv, pp = _rac_scene(eps, scale)
     Pm = np.column_stack([X, np.ones(len(X))])
     off = uv - pp
     s = np.linalg.svd(np.hstack([off[:, 1:2] * Pm, -off[:, 0:1] * Pm]), compute_uv=False)
-    return s[6] / s[0]
+    return s[which] / s[0]
+
+
+def _outside(threshold, s21):
+    """Just below the threshold and above threshold * s2/s1: tells 'ratio to s1' from 'ratio to s2'."""
+    return threshold * max(0.7, (1.0 + s21) / 2.0)
 
 
 def _bisect(ratio, target, lo=1e-16, hi=1.0):
@@ -372,10 +377,19 @@ def _ring_ratio(eps):
     return s[-1] / s[0]
 
 
-_RAC_IN, _RAC_OUT = _bisect(_rac_ratio, 1e-8), _bisect(_rac_ratio, 1e-10)
-_RAC_IN3 = _bisect(lambda e: _rac_ratio(e, 1e-3), 1e-8)
-_RAC_OUT3 = _bisect(lambda e: _rac_ratio(e, 1e-3), 1e-10)
-_RING_IN, _RING_OUT = _bisect(_ring_ratio, 1e-9), _bisect(_ring_ratio, 1e-11)
+_RAC_IN = _bisect(_rac_ratio, 1.4e-9)
+_RAC_OUT = _bisect(_rac_ratio, _outside(1e-9, _rac_ratio(_RAC_IN, 1.0, 1)))
+_RAC_IN3 = _bisect(lambda e: _rac_ratio(e, 1e-3), 1.4e-9)
+_RAC_OUT3 = _bisect(lambda e: _rac_ratio(e, 1e-3), _outside(1e-9, _rac_ratio(_RAC_IN3, 1e-3, 1)))
+_RING_IN, _RING_OUT = _bisect(_ring_ratio, 1.4e-10), _bisect(_ring_ratio, 0.7e-10)
+
+
+def _tsai_small():
+    """A camera in normalised image units (alpha, beta < 1) close to a small target (t_z < 1)."""
+    X = 0.1 * _FIX_RAC[:20]
+    R, t = _look_at([0.45, -0.35, 0.5], [0.01, 0.02, 0.0])
+    K = np.array([[0.6, 0.001, 0.02], [0.0, 0.5, 0.01], [0.0, 0.0, 1.0]])
+    return X, _project(X, R, t, K), K[:2, 2].copy()
 
 
 def _tsai_case(n, behind=False, plane=False, k=(0.0, 0.0)):
@@ -450,10 +464,10 @@ CONTRACTS = {
         Contract("unit n, exactly 8 points", _tsai_case(8, k=(-0.2, 0.05))),
         Contract("Raises ValueError if N < 8", _tsai_case(7)),
         Contract("Raises ValueError for coplanar points (s_7 <= 1e-9 s_1)", _tsai_case(15, plane=True)),
-        Contract("points 1e-8 s_1 off coplanar: s_7 above 1e-9 s_1, unique", _rac_scene(_RAC_IN)),
-        Contract("s_7 = 1e-10 s_1: at most 1e-9 s_1, raises ValueError", _rac_scene(_RAC_OUT)),
-        Contract("world in km (x 1e-3): s_7 = 1e-8 s_1, above 1e-9 s_1, unique", _rac_scene(_RAC_IN3, 1e-3)),
-        Contract("world in km (x 1e-3): s_7 = 1e-10 s_1, at most 1e-9 s_1, raises", _rac_scene(_RAC_OUT3, 1e-3)),
+        Contract("points nearly coplanar: s_7 = 1.4e-9 s_1, above 1e-9 s_1, unique", _rac_scene(_RAC_IN)),
+        Contract("s_7 just below 1e-9 s_1 (above 1e-9 s_2): raises ValueError", _rac_scene(_RAC_OUT)),
+        Contract("world in km (x 1e-3): s_7 = 1.4e-9 s_1, above 1e-9 s_1, unique", _rac_scene(_RAC_IN3, 1e-3)),
+        Contract("world in km (x 1e-3): s_7 just below 1e-9 s_1, raises", _rac_scene(_RAC_OUT3, 1e-3)),
     ],
     "tsai_calibrate": [
         Contract("exact camera from distortion-free data, 8 points", _tsai_case(8)),
@@ -461,6 +475,7 @@ CONTRACTS = {
         Contract("ValueError from solve_radial_alignment: coplanar", _tsai_case(15, plane=True)),
         Contract("ValueError from solve_radial_alignment: 7 points", _tsai_case(7)),
         Contract("Raises ValueError if no camera with beta > 0 and t_z > 0 fits (points behind)", _tsai_case(20, behind=True)),
+        Contract("beta > 0 and t_z > 0, not > 1: a camera in normalised units, 0.7 from the target", _tsai_small()),
     ],
     "zhang_linear_k": [
         Contract("(k1, k2) from one view", (_GRID, _ZOBS[:1], _K0, _ZR[:1], _ZT[:1])),
@@ -470,8 +485,9 @@ CONTRACTS = {
         Contract("Raises ValueError for points behind a camera (second view)", (_GRID, _ZOBS, _K0, _ZR, _ZT * [[1.0], [-1.0]])),
         Contract("Raises ValueError for points behind a camera: Z_c = 0 exactly", (_GRID, _ZOBS[:1], _K0, np.eye(3)[None], np.zeros((1, 3)))),
         Contract("Raises ValueError for inseparable k1, k2: every point at one radius", _ring(0.0)),
-        Contract("radii spread: smallest singular value 1e-9 of the largest, above 1e-10, accepted", _ring(_RING_IN)),
-        Contract("radii spread: smallest singular value 1e-11 of the largest, at most 1e-10, raises", _ring(_RING_OUT)),
+        Contract("radii spread: smallest singular value 1.4e-10 of the largest, above 1e-10, accepted", _ring(_RING_IN)),
+        Contract("radii spread: smallest singular value 0.7e-10 of the largest, at most 1e-10, raises", _ring(_RING_OUT)),
+        Contract("points in front at depths between 0 and 1", (_GRID * 0.1, _ZOBS[:1], _K0, np.eye(3)[None], np.array([[0.05, -0.02, 0.6]]))),
         Contract("1e-10 ratio, model in mm (x 1e3): accepted", _ring(_RING_IN, 1e3)),
         Contract("1e-10 ratio, model in mm (x 1e3): raises", _ring(_RING_OUT, 1e3)),
     ],
@@ -482,6 +498,8 @@ CONTRACTS = {
         Contract("image_size is (width, height): a 1-pixel-high image", (np.array([[90.0, 0.0, 20.0], [0.0, 95.0, 0.0], [0.0, 0.0, 1.0]]), _D5, (40, 1))),
         Contract("Raises ValueError if width is not positive", (np.eye(3), [0.1, 0, 0, 0], (0, 10))),
         Contract("Raises ValueError if height is not positive", (np.eye(3), [0.1, 0, 0, 0], (10, -2))),
+        Contract("Raises ValueError if height is not positive: height 0", (np.eye(3), [0.1, 0, 0, 0], (10, 0))),
+        Contract("a 1-pixel-wide image is valid", (np.array([[90.0, 0.0, 0.0], [0.0, 95.0, 14.0], [0.0, 0.0, 1.0]]), _D5, (1, 30))),
     ] + [Contract(*c) for c in ((sen, (np.eye(3), d, (8, 6))) for sen, d in _bad_dists("Raises ValueError if dist does not have 4 or 5 entries"))],
 }
 
