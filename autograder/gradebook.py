@@ -8,8 +8,11 @@ so checksums match).  ``record`` adds the student and the submission and sets
 """
 from __future__ import annotations
 
+import datetime
 import os
 import pathlib
+import shutil
+import sqlite3
 import subprocess
 import sys
 import warnings
@@ -26,30 +29,104 @@ def db_url_for(course_dir, gradebook=None):
     return "sqlite:///%s" % os.path.join(os.path.abspath(course_dir), "gradebook.db")
 
 
-def register(db_url, chapter, source_path, course_id="default_course"):
-    """Record assignment ``chapter`` and its cells (idempotent). Returns a note or ''."""
+NBGRADER_TABLES = {"assignment", "student", "submitted_assignment", "submitted_notebook", "grade_cell", "grade"}
+KEEP_BACKUPS = 5
+
+
+class GradebookFault(Exception):
+    """The gradebook cannot be used; the message is one paragraph for the instructor."""
+
+
+def sqlite_path(db_url):
+    return db_url[len("sqlite:///"):] if db_url.startswith("sqlite:///") else None
+
+
+def fault_text(db_url, what):
+    path = sqlite_path(db_url) or db_url
+    backups = sorted(pathlib.Path(path).parent.glob(pathlib.Path(path).name + ".bak-*")) if sqlite_path(db_url) else []
+    restore = ("restore the newest backup, written before each grading run: cp %s %s" % (backups[-1], path)
+               if backups else "restore it from your own backup (no gradebook.db.bak-* beside it)")
+    return ("The gradebook %s cannot be used: %s. Nothing was graded and the file was left as it is. "
+            "To go on, %s; or move the file away to start an empty gradebook (the next grading run "
+            "records every submission again); or grade into another file with --gradebook FILE."
+            % (path, what, restore))
+
+
+def check(db_url):
+    """Raise :class:`GradebookFault` when an existing SQLite gradebook is corrupt or foreign."""
+    path = sqlite_path(db_url)
+    if path is None or not os.path.exists(path) or os.path.getsize(path) == 0:
+        return
+    try:
+        con = sqlite3.connect("file:%s?mode=ro" % path, uri=True)
+        try:
+            ok = con.execute("PRAGMA quick_check").fetchone()[0]
+            tables = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+        finally:
+            con.close()
+    except sqlite3.DatabaseError as exc:
+        raise GradebookFault(fault_text(db_url, "it is not a readable SQLite database (%s)" % exc)) from None
+    if ok != "ok":
+        raise GradebookFault(fault_text(db_url, "SQLite reports it damaged (%s)" % ok))
+    if tables and not NBGRADER_TABLES <= tables:
+        raise GradebookFault(fault_text(db_url, "it is an SQLite database but not an nbgrader gradebook "
+                                        "(missing tables: %s)" % ", ".join(sorted(NBGRADER_TABLES - tables))))
+
+
+def backup(db_url, when=None):
+    """Copy an existing SQLite gradebook to ``<file>.bak-<UTC time>`` (keeps the newest 5)."""
+    path = sqlite_path(db_url)
+    if path is None or not os.path.exists(path) or os.path.getsize(path) == 0:
+        return None
+    stamp = (when or datetime.datetime.now(datetime.timezone.utc)).strftime("%Y%m%d-%H%M%S")
+    dest = "%s.bak-%s" % (path, stamp)
+    src = sqlite3.connect("file:%s?mode=ro" % path, uri=True)
+    dst = sqlite3.connect(dest)
+    try:
+        src.backup(dst)        # consistent even while another process writes
+    finally:
+        dst.close()
+        src.close()
+    shutil.copymode(path, dest)
+    old = sorted(pathlib.Path(path).parent.glob(pathlib.Path(path).name + ".bak-*"))
+    for p in old[:-KEEP_BACKUPS]:
+        p.unlink()
+    return dest
+
+
+def register(db_url, chapter, source_path, course_id="default_course", duedate=None):
+    """Record assignment ``chapter`` and its cells (idempotent). Returns a note or ''.
+
+    A points change after submissions were recorded updates the cells' maximum scores (same
+    cells); adding or removing a graded cell then is refused by nbgrader, and the note says so.
+    """
     nb = nbformat.read(str(source_path), as_version=4)
     resources = {"nbgrader": {"notebook": chapter, "assignment": chapter, "db_url": db_url,
                               "course_id": course_id}}
     with Gradebook(db_url, course_id=course_id) as gb:
-        gb.update_or_create_assignment(chapter)
+        gb.update_or_create_assignment(chapter, **({"duedate": duedate} if duedate is not None else {}))
     try:
         for pp in (LockCells(), ClearSolutions(), ClearOutput(), CheckCellMetadata(), ComputeChecksums(), SaveCells()):
             nb, resources = pp.preprocess(nb, resources)
     except RuntimeError as exc:
-        # cells changed after submissions were recorded: keep the gradebook's cells
-        return "gradebook: %s" % exc
+        # cells added or removed after submissions were recorded: keep the gradebook's cells
+        return ("gradebook: %s; the gradebook keeps the old cells (README, 'Adding an exercise "
+                "after release')" % exc)
     return ""
 
 
-def record(db_url, result, course_id="default_course", timestamp=None):
-    """Write one graded result into the gradebook (single writer: the main process)."""
+def record(db_url, result, course_id="default_course", timestamp=None, penalty_method="none"):
+    """Write one graded result into the gradebook (single writer: the main process).
+
+    Returns ``(seconds late, penalty)`` as nbgrader computes them from the assignment's due
+    date, the submission time and ``LateSubmissionPlugin.penalty_method``.
+    """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        _record(db_url, result, course_id, timestamp)
+        return _record(db_url, result, course_id, timestamp, penalty_method)
 
 
-def _record(db_url, result, course_id, timestamp):
+def _record(db_url, result, course_id, timestamp, penalty_method="none"):
     ch, student = result["chapter"], result["student"]
     with Gradebook(db_url, course_id=course_id) as gb:
         gb.update_or_create_student(student)
@@ -73,6 +150,17 @@ def _record(db_url, result, course_id, timestamp):
                 except MissingEntry:
                     pass
         gb.db.commit()
+        sub = gb.find_submission(ch, student)
+        late = float(sub.total_seconds_late or 0)
+        penalty = 0.0
+        if late > 0 and penalty_method != "none":
+            from nbgrader.plugins import LateSubmissionPlugin
+            plugin = LateSubmissionPlugin(penalty_method=penalty_method)
+            for nb in sub.notebooks:
+                nb.late_submission_penalty = plugin.late_submission_penalty(student, nb.score, late) or 0.0
+                penalty += nb.late_submission_penalty
+            gb.db.commit()
+        return late, penalty
 
 
 def read_timestamp(sub_dir: pathlib.Path):
@@ -86,8 +174,8 @@ def read_timestamp(sub_dir: pathlib.Path):
         return None
 
 
-def generate_feedback(course_dir, db_url, chapter, log):
-    """Run ``nbgrader generate_feedback`` for a chapter (incremental, in this process)."""
+def generate_feedback(course_dir, db_url, chapter, log, force=False):
+    """Run ``nbgrader generate_feedback`` for a chapter (incremental unless ``force``; in this process)."""
     try:
         from traitlets.config import Config
         from traitlets.config.loader import PyFileConfigLoader
@@ -102,21 +190,21 @@ def generate_feedback(course_dir, db_url, chapter, log):
         api = NbGraderAPI(coursedir=coursedir, config=cfg)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            res = api.generate_feedback(chapter, force=False)
+            res = api.generate_feedback(chapter, force=force)
         if not res.get("success"):
             log.append("nbgrader generate_feedback %s reported errors: %s" % (
                 chapter, (res.get("error") or res.get("log") or "")[-500:]))
         return bool(res.get("success"))
     except Exception as exc:  # noqa: BLE001 - fall back to the command line
         log.append("in-process feedback failed (%s); used the nbgrader command" % exc)
-        return _generate_feedback_cli(course_dir, db_url, chapter, log)
+        return _generate_feedback_cli(course_dir, db_url, chapter, log, force)
 
 
-def _generate_feedback_cli(course_dir, db_url, chapter, log):
+def _generate_feedback_cli(course_dir, db_url, chapter, log, force=False):
     nbgrader = pathlib.Path(sys.executable).parent / "nbgrader"
     cmd = [str(nbgrader) if nbgrader.exists() else "nbgrader", "generate_feedback", chapter,
            "--CourseDirectory.root=%s" % os.path.abspath(course_dir),
-           "--CourseDirectory.db_url=%s" % db_url, "--log-level=WARN"]
+           "--CourseDirectory.db_url=%s" % db_url, "--log-level=WARN"] + (["--force"] if force else [])
     r = subprocess.run(cmd, cwd=course_dir, capture_output=True, text=True)
     if r.returncode != 0:
         log.append("nbgrader generate_feedback %s failed: %s" % (chapter, (r.stderr or r.stdout)[-500:]))
