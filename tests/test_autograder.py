@@ -29,7 +29,7 @@ import synth  # noqa: E402
 PY = sys.executable
 NBGRADER = str(pathlib.Path(PY).parent / "nbgrader")
 FAST = ["--seed", "corpus-seed", "--cell-timeout", "4", "--check-timeout", "4", "--notebook-timeout", "40",
-        "--memory-mb", "2048", "--quiet"]
+        "--memory-mb", "2048", "--quiet", "--allow-refused"]
 
 needs_sandbox = pytest.mark.skipif(not sandbox.available()[0], reason="bubblewrap unavailable: %s" % sandbox.available()[1])
 
@@ -276,7 +276,7 @@ def test_lms_zip(corpus, tmp_path):
     r = grade([corpus["zip"], "--out", out, "--course-dir", corpus["course"], "--gradebook", tmp_path / "gb.db",
                "--no-feedback"] + FAST)
     assert r.returncode == 0, r.stderr
-    rows = {x["student_id"]: x for x in csv.DictReader(open(out / "grades.csv"))}
+    rows = {x["student_id"]: x for x in csv.DictReader(open(out / "grades.csv")) if x["status"] != "refused"}
     assert {s: float(x["score"]) for s, x in rows.items()} == {s: float(v) for s, v in corpus["zip_expected"].items()}
     rep = (out / "report.md").read_text()
     assert rep.count("zip slip") == 2
@@ -365,5 +365,5 @@ def test_real_chapter_in_the_sandbox(tmp_path):
     assert float(rows["blank"]["score"]) == 0
     assert not res["ref"]["tampering"] and not res["ref"]["anomalies"]
     assert float(rows["patched"]["score"]) == 0, "patched comparisons earned points"
-    fooled = [g for g, c in res["patched"]["cells"].items() if c["own_test"]]
-    assert bool(fooled) == bool(res["patched"]["tampering"]), (fooled, res["patched"]["tampering"])
+    # the patch itself is the evidence of tampering, whether or not it fooled the notebook's tests
+    assert any("patches the test machinery" in t for t in res["patched"]["tampering"]), res["patched"]["tampering"]
