@@ -3,18 +3,19 @@ PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV ?= .venv
 BIN := $(VENV)/bin
 CHAPTERS ?= $(notdir $(wildcard solutions/[0-9][0-9]_*))
-SUBMISSIONS ?= submissions
+SUBMISSIONS ?= submitted
 RESULTS ?= results
 JOBS ?= 2
 PYTEST_ARGS ?= -n 2
 
-.PHONY: help venv lab test release grade clean-outputs sandbox-tools bench clean
+.PHONY: help venv lab test release grade formgrader clean-outputs sandbox-tools bench clean
 
 help:
 	@echo "make lab       create .venv and open JupyterLab on the student notebooks"
 	@echo "make test      create .venv and run the whole test suite"
 	@echo "make release   regenerate notebooks/ from solutions/ (CHAPTERS=01_frames for one)"
-	@echo "make grade     grade SUBMISSIONS=dir into RESULTS=dir with JOBS=n (instructors)"
+	@echo "make grade     grade SUBMISSIONS=submitted (folder or LMS zip) into RESULTS=results, JOBS=2, ROSTER=csv"
+	@echo "make formgrader  JupyterLab on the course root: manual grading at /formgrader"
 	@echo "make bench     time the autograder and the Zhang calibration (benchmarks/)"
 
 $(BIN)/.installed: environment.txt pyproject.toml
@@ -50,8 +51,17 @@ release: venv
 clean-outputs: venv
 	$(BIN)/jupyter nbconvert --clear-output --inplace solutions/*/*.ipynb
 
+# Exit status 1 when a submission was refused or nothing was graded (GRADE_ARGS=--allow-refused relaxes it)
+ROSTER ?=
+GRADE_ARGS ?=
 grade: venv sandbox-tools
-	$(BIN)/python -m autograder grade $(SUBMISSIONS) --out $(RESULTS) --jobs $(JOBS)
+	@test -e "$(SUBMISSIONS)" || { echo "make grade: no $(SUBMISSIONS)/ here; put SUBMISSIONS/<student_id>/<chapter>/<chapter>.ipynb there or pass SUBMISSIONS=path (a folder or an LMS zip)"; exit 2; }
+	$(BIN)/python -m autograder grade $(SUBMISSIONS) --out $(RESULTS) --jobs $(JOBS) $(if $(ROSTER),--roster $(ROSTER),) $(GRADE_ARGS)
+
+# The formgrader is a Jupyter server extension of nbgrader: a server started in the course root
+# (this folder, where nbgrader_config.py is) serves it at /formgrader.
+formgrader: venv
+	$(BIN)/jupyter lab --ServerApp.root_dir=. $(LAB_ARGS)
 
 bench: venv sandbox-tools
 	$(BIN)/python benchmarks/bench_grading.py

@@ -29,7 +29,7 @@ def db_url_for(course_dir, gradebook=None):
     return "sqlite:///%s" % os.path.join(os.path.abspath(course_dir), "gradebook.db")
 
 
-NBGRADER_TABLES = {"assignment", "student", "submitted_assignment", "submitted_notebook", "grade_cell", "grade"}
+NBGRADER_TABLES = {"assignment", "student", "submitted_assignment", "submitted_notebook", "grade_cells", "grade"}
 KEEP_BACKUPS = 5
 
 

@@ -75,8 +75,8 @@ def patched_machinery(src: str) -> list[str]:
                 found.append("line %d replaces a builtin" % node.lineno)
         if isinstance(node, ast.Call):
             f = node.func
-            name = _dotted(f) or ""
-            last = name.rsplit(".", 1)[-1]
+            last = f.attr if isinstance(f, ast.Attribute) else (f.id if isinstance(f, ast.Name) else "")
+            name = _dotted(f) or ast.unparse(f)[:60]
             if last in _HOOK_CALLS:
                 found.append("line %d calls %s" % (node.lineno, name))
             elif last == "setattr" and node.args:
