@@ -336,16 +336,31 @@ def test_ctrl_c_stops_within_3s_and_leaves_nothing(tmp_path):
         except OSError:
             return ""
 
-    deadline = time.monotonic() + 90
-    while time.monotonic() < deadline and sum(comm(x) == "bwrap" for x in tree(p.pid)) < 2:
-        time.sleep(0.2)
-    time.sleep(2.0)                                   # the kernels are in the sleeping cell
-    running = tree(p.pid)
-    assert sum(comm(x) == "bwrap" for x in running) >= 2, [comm(x) for x in running]
-    t = time.monotonic()
-    os.killpg(p.pid, signal.SIGINT)                   # what a terminal's Ctrl-C does
-    out, err = p.communicate(timeout=30)
-    took = time.monotonic() - t
+    def kernels(pids):
+        out = []
+        for x in pids:
+            try:
+                if comm(x) != "bwrap" and b"ipykernel_launcher" in open("/proc/%d/cmdline" % x, "rb").read():
+                    out.append(x)
+            except OSError:
+                pass
+        return out
+
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and len(kernels(tree(p.pid))) < 2:
+            time.sleep(0.2)
+        time.sleep(2.0)                               # the kernels are in the sleeping cell
+        running = tree(p.pid)
+        assert len(kernels(running)) == 2 and sum(comm(x) == "bwrap" for x in running) >= 2, [comm(x) for x in running]
+        t = time.monotonic()
+        os.killpg(p.pid, signal.SIGINT)               # what a terminal's Ctrl-C does
+        out, err = p.communicate(timeout=30)
+        took = time.monotonic() - t
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
     assert p.returncode == 130, err
     assert took < 3.0, "Ctrl-C took %.1f s" % took
     assert "interrupted" in err
