@@ -407,7 +407,7 @@ def test_student_work_is_never_committed():
     make = (REPO / "Makefile").read_text()
     assert "SUBMISSIONS ?= submitted\n" in make
     readme = (REPO / "README.md").read_text()
-    assert "nbgrader formgrade" not in readme
+    assert "bin/nbgrader formgrade" not in readme and ".venv/bin/jupyter lab (from the repository root)" in readme
     assert "/formgrader" in readme
 
 
