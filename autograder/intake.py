@@ -333,7 +333,8 @@ def _nbgrader_layout(root, chapters, chapter_ids, items):
                 it.path = nb
                 it.timestamp = _read_timestamp_txt(cdir)
             items.append(it)
-        if not seen:
+        # work for other chapters only (a run with --chapters): nothing to say about this student
+        if not seen and not any(p.is_dir() and re.match(r"^\d\d_", p.name) for p in sdir.iterdir()):
             nbs = sorted(p.name for p in sdir.rglob("*.ipynb"))
             items.append(Item(sid, "", raw, refused=(
                 "no chapter folder of %s in this student folder (found %s); %s" % (

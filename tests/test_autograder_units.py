@@ -97,12 +97,13 @@ def test_zip_intake(tmp_path):
         zf.writestr("top/bob_01_frames.ipynb", "{}")
         zf.writestr("../evil/01_frames/01_frames.ipynb", "{}")
         zf.writestr("top/c d/01_frames/01_frames.ipynb", "{}")
-    problems = []
-    dest = intake.extract_zip(z, tmp_path / "in", ["01_frames"], problems)
-    assert (dest / "alice" / "01_frames" / "01_frames.ipynb").is_file()
-    assert (dest / "bob" / "01_frames" / "01_frames.ipynb").is_file()
+        zf.writestr("top/e!/01_frames/01_frames.ipynb", "{}")
+    items, layout = intake.collect(z, ["01_frames"], {"01_frames": set()}, tmp_path / "in")
+    ok = {(it.student, it.chapter): it for it in items if not it.refused}
+    assert set(ok) == {("alice", "01_frames"), ("bob", "01_frames"), ("c_d", "01_frames")}
+    assert ok[("alice", "01_frames")].path.is_file()
     assert not (tmp_path / "evil").exists()
-    text = " ".join(p[2] for p in problems)
+    text = " ".join(it.refused for it in items)
     assert "zip slip" in text and "odd student id" in text
 
 

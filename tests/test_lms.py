@@ -134,6 +134,8 @@ def test_nbgrader_layout_every_folder_accounted_for(tmp_path, nbtext, chapter_id
     (subs / "lost" / "homework").mkdir(parents=True)
     (subs / "lost" / "homework" / "x.ipynb").write_bytes(nbtext)
     (subs / "alice" / CH / "timestamp.txt").write_text("2026-01-09 10:00:00.000000 UTC")
+    (subs / "kim" / "07_zhang").mkdir(parents=True)          # work for a chapter not graded in this run
+    (subs / "kim" / "07_zhang" / "07_zhang.ipynb").write_bytes(nbtext)
     items, layout = intake.collect(subs, [CH], chapter_ids, tmp_path / "inbox")
     assert layout == "nbgrader"
     got = _by(items)
@@ -143,6 +145,7 @@ def test_nbgrader_layout_every_folder_accounted_for(tmp_path, nbtext, chapter_id
     assert "odd student id" in refused["bad id!"]
     assert "2 other notebooks" in refused["two/%s" % CH]
     assert "no chapter folder" in refused["lost"] and "expected one of" in refused["lost"]
+    assert not any(it.student == "kim" for it in items)
 
 
 def test_exports(tmp_path):
