@@ -364,6 +364,7 @@ def test_ctrl_c_stops_within_3s_and_leaves_nothing(tmp_path):
     assert p.returncode == 130, err
     assert took < 3.0, "Ctrl-C took %.1f s" % took
     assert "interrupted" in err
+    print("\nCtrl-C: exit %d after %.2f s" % (p.returncode, took))
     time.sleep(0.3)
     left = [x for x in running if os.path.exists("/proc/%d" % x)]
     assert not left, [(x, comm(x), open("/proc/%d/stat" % x).read().split()[2]) for x in left]
@@ -419,3 +420,26 @@ def test_chapter_without_checks_is_named_as_such(tmp_path):
     r = run(["grade", tmp_path / "subs", "--out", tmp_path / "res", "--course-dir", course, "--chapters", "00_reading"],
             cwd=tmp_path)
     assert r.returncode == 2 and "no trusted checks (checks.py)" in r.stderr and "missing" not in r.stderr, r.stderr
+
+
+from test_autograder import corpus  # noqa: E402,F401  (the adversarial corpus run, shared per session)
+
+
+@needs_sandbox
+def test_report_flags_faults_and_caps(corpus):  # noqa: F811
+    """Timeouts, kernel deaths and resource caps are in the report's flags column (issue 15)."""
+    table = {}
+    for line in corpus["report"].splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if line.startswith("| ") and len(cells) == 4 and "/" in cells[1]:
+            table[cells[0]] = cells[3]
+    for student, flag in (("infinite_loop", "timeout"), ("sleep_forever", "timeout"), ("loop_in_function", "timeout"),
+                          ("os_exit", "kernel died"), ("segfault", "kernel died"), ("kill_in_function", "kernel died"),
+                          ("output_flood", "output cap"), ("disk_fill", "file-size cap"), ("fork_bomb", "process cap"),
+                          ("no_raise", "own test passed, check failed"), ("swallow", "suspected tampering")):
+        assert flag in table[student], (student, table[student])
+        assert flag in corpus["rows"][student]["flags"], (student, corpus["rows"][student]["flags"])
+    for student in ("ref", "wrong_dehom", "scaled_line", "no_raise"):
+        assert "tampering" not in table[student], (student, table[student])
+        assert corpus["rows"][student]["tampering_suspected"] == "no"
+    assert corpus["rows"]["no_raise"]["weak_visible_test"] == "yes"
