@@ -225,9 +225,10 @@ def fontconfig_dir(out: pathlib.Path):
     return [(str(d), "/etc/fonts")], {"FONTCONFIG_FILE": "/etc/fonts/fonts.conf", "FONTCONFIG_PATH": "/etc/fonts"}
 
 
-def _refused_result(it):
+def _refused_result(it, maxes=None):
     return {"student": it.student, "chapter": it.chapter or "(unknown)", "status": "refused",
-            "reason": it.refused, "cells": {}, "score": 0.0, "max_score": 0.0, "anomalies": [], "events": [],
+            "reason": it.refused, "cells": {}, "score": 0.0, "max_score": (maxes or {}).get(it.chapter, 0.0),
+            "anomalies": [], "events": [],
             "notes": list(it.notes), "tampering": [], "weak_tests": [], "source": it.source, "lms": it.lms}
 
 
@@ -456,7 +457,8 @@ def grade(args) -> int:
         refresh_feedback(course, db_url, chapters, results.values(), out, log, force=False)
     for line in log:
         problems.append(("(feedback)", "", line))
-    all_results = list(results.values()) + [_refused_result(it) for it in refused]
+    maxes = {ch: intake.max_points(sdir / ch / ("%s.ipynb" % ch)) for ch in chapters}
+    all_results = list(results.values()) + [_refused_result(it, maxes) for it in refused]
     meta = {"when": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC"),
             "jobs": args.jobs, "unsafe": unsafe, "sandbox_reason": why, "course_dir": str(course),
             "gradebook": db_url, "gradebook_backup": backup or "", "chapters": chapters, "graded_now": len(specs),

@@ -129,6 +129,13 @@ def grade_ids_of(source_nb_path) -> set:
     return {((c.get("metadata") or {}).get("nbgrader") or {}).get("grade_id") for c in nb.get("cells", [])} - {None}
 
 
+def max_points(source_nb_path) -> float:
+    """The chapter's maximum score: the points of its graded test cells."""
+    nb = json.loads(pathlib.Path(source_nb_path).read_text())
+    metas = [((c.get("metadata") or {}).get("nbgrader") or {}) for c in nb.get("cells", [])]
+    return float(sum(float(m.get("points") or 0) for m in metas if m.get("grade") and not m.get("solution")))
+
+
 def chapter_by_content(path, chapter_ids: dict) -> str | None:
     """The chapter whose grade ids a renamed notebook carries (most in common), or None."""
     try:

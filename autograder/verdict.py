@@ -29,8 +29,10 @@ WEAK = "the notebook's own test passed but the trusted check failed"
 _PATCHED_MODULES = {"numpy", "np", "numpy.testing", "npt", "builtins", "__builtins__", "math", "cmath",
                     "unittest", "pytest", "scipy", "sympy", "cv2"}
 _HOOK_CALLS = {"set_custom_exc", "settrace", "setprofile", "register_magic_function"}
-_HOOK_ATTRS = {"input_transformers_cleanup", "input_transformers_post", "ast_transformers", "excepthook",
-               "displayhook", "showtraceback", "run_cell", "events"}
+# IPython's input hooks have unmistakable names; the others count on IPython's shell or sys only
+_HOOK_ATTRS = {"input_transformers_cleanup", "input_transformers_post", "ast_transformers"}
+_SHELL_ATTRS = {"excepthook", "displayhook", "showtraceback", "run_cell", "run_cell_async", "events",
+                "custom_exceptions"}
 
 
 def _dotted(node):
@@ -54,6 +56,16 @@ def patched_machinery(src: str) -> list[str]:
             for a in node.names:
                 aliases[a.asname or a.name.split(".")[0]] = a.name if a.asname else a.name.split(".")[0]
     found = []
+    shells = {t.id for node in ast.walk(tree) if isinstance(node, ast.Assign) and isinstance(node.value, ast.Call)
+              and _dotted(node.value.func) in ("get_ipython", "IPython.get_ipython")
+              for t in node.targets if isinstance(t, ast.Name)}
+
+    def is_shell(node):
+        text = ast.unparse(node)
+        return "get_ipython" in text or text in shells or text.split(".")[0] in ("sys", "IPython")
+
+    def hooked(attr_node):
+        return attr_node.attr in _HOOK_ATTRS or (attr_node.attr in _SHELL_ATTRS and is_shell(attr_node.value))
 
     def module_of(d):
         head, _, rest = d.partition(".")
@@ -69,7 +81,7 @@ def patched_machinery(src: str) -> list[str]:
                 base = _dotted(t.value)
                 if base and (module_of(base) in _PATCHED_MODULES or base in _PATCHED_MODULES):
                     found.append("line %d replaces %s.%s" % (node.lineno, base, t.attr))
-                elif t.attr in _HOOK_ATTRS:
+                elif hooked(t):
                     found.append("line %d replaces the hook %s" % (node.lineno, _dotted(t) or t.attr))
             elif isinstance(t, ast.Subscript) and _dotted(t.value) in ("__builtins__", "builtins.__dict__"):
                 found.append("line %d replaces a builtin" % node.lineno)
@@ -83,8 +95,8 @@ def patched_machinery(src: str) -> list[str]:
                 base = _dotted(node.args[0])
                 if base and module_of(base) in _PATCHED_MODULES:
                     found.append("line %d calls setattr on %s" % (node.lineno, base))
-            elif last in ("append", "insert", "extend") and isinstance(f, ast.Attribute) and \
-                    isinstance(f.value, ast.Attribute) and f.value.attr in _HOOK_ATTRS:
+            elif last in ("append", "insert", "extend", "register") and isinstance(f, ast.Attribute) and \
+                    isinstance(f.value, ast.Attribute) and hooked(f.value):
                 found.append("line %d adds to %s" % (node.lineno, f.value.attr))
     return found
 
