@@ -411,17 +411,14 @@ def grade(args) -> int:
     old_handler = signal.signal(signal.SIGINT, _on_sigint)
     pool = None
     try:
-        if args.jobs <= 1 or len(specs) <= 1:
-            job.set_slot(0)
-            for spec in specs:
-                done(job.grade_one(spec))
-                bar and bar.update(1)
-        else:
+        if specs:
+            # always in worker processes (one for --jobs 1): Ctrl-C then ends a whole process tree
+            # at once instead of unwinding a kernel's event loop in this process
             ctx = mp.get_context("fork")
             q = ctx.Queue()
-            for i in range(args.jobs):
+            for i in range(max(1, args.jobs)):
                 q.put(i)
-            pool = cf.ProcessPoolExecutor(max_workers=args.jobs, mp_context=ctx, initializer=_init_worker,
+            pool = cf.ProcessPoolExecutor(max_workers=max(1, args.jobs), mp_context=ctx, initializer=_init_worker,
                                           initargs=(q,))
             futs = {pool.submit(job.grade_one, s): s for s in specs}
             for fut in cf.as_completed(futs):
