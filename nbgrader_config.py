@@ -27,7 +27,10 @@ c.ClearOutput.enabled = True
 # LMS or a folder); it still gets a writable place inside the course, git-ignored, so that the
 # formgrader and `nbgrader list` do not fail on the default /usr/local/share/nbgrader/exchange.
 c.Exchange.root = os.path.join(c.CourseDirectory.root, "exchange")
-os.makedirs(c.Exchange.root, exist_ok=True)
+try:
+    os.makedirs(c.Exchange.root, exist_ok=True)
+except OSError:  # a read-only checkout: the formgrader then says the exchange is unwritable
+    pass
 
 # Deadlines (README, "Deadlines and late work"): chapter -> due time with its time zone, in
 # nbgrader's format ("2027-03-01 17:00:00 Europe/Paris" or "... UTC"). The grader writes each

@@ -393,7 +393,13 @@ def grade(args) -> int:
         res["source"], res["lms"], res["lms_late"] = it.source, it.lms, it.lms_late
         res["submitted_at"] = it.timestamp.strftime("%Y-%m-%d %H:%M:%S UTC") if it.timestamp else ""
         ts = it.timestamp.astimezone(datetime.timezone.utc).replace(tzinfo=None) if it.timestamp and it.timestamp.tzinfo else it.timestamp
-        late, penalty = gradebook.record(db_url, res, course_id=cid, timestamp=ts, penalty_method=pmethod)
+        try:
+            late, penalty = gradebook.record(db_url, res, course_id=cid, timestamp=ts, penalty_method=pmethod)
+        except Exception as exc:  # noqa: BLE001 - the result is kept in state.json and the report
+            late, penalty = 0.0, 0.0
+            msg = "not recorded in the gradebook (%s: %s)" % (type(exc).__name__, str(exc).splitlines()[0][:200])
+            res.setdefault("events", []).append(msg)
+            problems.append((res["student"], res["chapter"], msg))
         res["late_seconds"], res["late_penalty"] = late, penalty
         res["late"] = _late_text(res, dues.get(res["chapter"]))
         results[key] = res
