@@ -340,6 +340,7 @@ def grade(args) -> int:
     items, layout = intake.collect(src, chapters, chapter_ids, out / ".intake", roster)
     accepted = [it for it in items if not it.refused]
     refused = [it for it in items if it.refused]
+    found = [(it.student, it.chapter, it.path) for it in accepted]   # (student, chapter, notebook) to grade
 
     problems = []
     cid = course_id_of(course)
