@@ -402,6 +402,8 @@ def test_student_work_is_never_committed():
     paths = ["submitted/alice/01_frames/01_frames.ipynb", "submissions/x.ipynb", "autograded/alice/01_frames/a.ipynb",
              "feedback/alice/01_frames/01_frames.html", "results/grades.csv", "exchange/camera-geometry/inbound/x",
              "gradebook.db", "gradebook.db.bak-20260101-000000", "grades.csv", "roster.csv", "canvas-download.zip"]
+    if subprocess.run(["git", "-C", str(REPO), "rev-parse"], capture_output=True).returncode != 0:
+        pytest.skip("not a git checkout")
     r = subprocess.run(["git", "-C", str(REPO), "check-ignore", "--no-index"] + paths, capture_output=True, text=True)
     ignored = set(r.stdout.split())
     assert ignored == set(paths), set(paths) - ignored
