@@ -86,8 +86,12 @@ def make_class(course):
     # students answer in their copy of the release: its metadata, their code
     ans = with_solution(with_solution(rel, "dehomogenise", synth.SOL_DEHOM), "line_through", synth.SOL_LINE)
     subs = course / "submitted"
+    plotted = nbformat.from_dict(json.loads(nbformat.writes(ans)))       # draws text: fonts in the sandbox
+    plotted.cells.append(nbformat.v4.new_code_cell(
+        "import cv2\nimport matplotlib.pyplot as plt\nfig = plt.figure()\nfig.text(0.5, 0.5, 'label')\n"
+        "fig.savefig('plot.png')\nprint('plotted')"))
     cls = {
-        "alice": (ans, "2026-01-09 12:00:00.000000 UTC"),
+        "alice": (plotted, "2026-01-09 12:00:00.000000 UTC"),
         "bob": (rel, "2026-01-09 13:00:00.000000 UTC"),
         "carol": (ans, "2026-01-11 09:00:00.000000 UTC"),                         # late
         "Jane Doe": (ans, None),                                                   # -> Jane_Doe
@@ -216,6 +220,9 @@ def test_scripted_instructor_run(tmp_path):
     assert "Weak visible tests (not tampering)" in md and "frank" in md.split("## Weak visible tests")[1]
     fb = course / "results" / "feedback"
     assert {p.name for p in fb.iterdir()} == {s for s in FOLDER_CLASS if by[s]["status"] == "graded"}
+    alice_fb = (fb / "alice" / CH / f"{CH}.html").read_text()
+    assert "plotted" in alice_fb and "Fontconfig" not in alice_fb
+    assert not any("Fontconfig" in p.read_text() for p in fb.rglob("*.html"))
 
     # 2. the same run accepting refusals: exit 0, nothing graded again, gradebook backed up first
     r = run(["grade", "submitted", "--out", "results", "--allow-refused"] + FAST, cwd=course)
