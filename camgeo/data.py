@@ -182,3 +182,56 @@ def load_zhang1998(images: bool = True) -> Zhang1998:
         pictures = np.stack([_read_grey_image(get(f"images/CalibIm{i}.gif")) for i in range(1, 6)])
     citation = registry[("zhang1998", "Model.txt")].citation
     return Zhang1998(model, observed, pictures, published, citation)
+
+
+OPENCV_LEFT_FRAMES = (1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14)   # upstream has no left10
+
+
+@dataclasses.dataclass(frozen=True)
+class OpenCVLeft:
+    """OpenCV's sample chessboard photos left01..left14 (13 photos, one camera, 640 x 480).
+
+    Attributes
+    ----------
+    images : (13, 480, 640) uint8 array, grey levels, in the order of ``names``.
+    names : tuple of str, the file names (``left01.jpg`` ...).
+    inner : (9, 6), inner corners of the chessboard (columns, rows), as OpenCV's sample uses it.
+    square : float, the square size in the sample's units (unknown physically: 1 unit).
+    opencv : dict, what OpenCV's own sample calibration wrote (``left_intrinsics.yml``):
+        ``camera_matrix`` (3, 3), ``distortion`` (5,), ``rms`` (float),
+        ``per_view_rms`` (13,), ``flags`` (int; 2 is CALIB_FIX_ASPECT_RATIO).
+    citation : str
+    """
+
+    images: np.ndarray
+    names: tuple
+    inner: tuple
+    square: float
+    opencv: dict
+    citation: str
+
+
+def _read_opencv_yml(path: Path) -> dict:
+    import cv2
+
+    fs = cv2.FileStorage(str(path), cv2.FILE_STORAGE_READ)
+    try:
+        return {
+            "camera_matrix": fs.getNode("camera_matrix").mat(),
+            "distortion": fs.getNode("distortion_coefficients").mat().ravel(),
+            "rms": float(fs.getNode("avg_reprojection_error").real()),
+            "per_view_rms": fs.getNode("per_view_reprojection_errors").mat().ravel().astype(float),
+            "flags": int(fs.getNode("flags").real()),
+        }
+    finally:
+        fs.release()
+
+
+def load_opencv_left() -> OpenCVLeft:
+    """Load OpenCV's sample chessboard photos through the registry (verified by checksum)."""
+    registry = read_registry()
+    names = tuple(f"left{i:02d}.jpg" for i in OPENCV_LEFT_FRAMES)
+    images = np.stack([_read_grey_image(fetch("opencv_left", name, registry)) for name in names])
+    opencv = _read_opencv_yml(fetch("opencv_left", "left_intrinsics.yml", registry))
+    citation = registry[("opencv_left", "left01.jpg")].citation
+    return OpenCVLeft(images, names, (9, 6), 1.0, opencv, citation)
