@@ -16,6 +16,7 @@ coordinates (Brown-Conrady, as OpenCV). Lengths on the board are in millimetres.
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -23,19 +24,31 @@ from . import targets
 
 
 def ideal_rays(K, dist, size, ss=2) -> np.ndarray:
-    """Normalised undistorted coordinates (h*ss, w*ss, 2) of the sub-pixel samples of an image.
+    """Normalised undistorted coordinates (h*ss, w*ss, 2) of the sub-pixel samples of an image (cached).
 
     Sample (i, j) of the fine grid sits at pixel ((j + 0.5) / ss - 0.5, (i + 0.5) / ss - 0.5), so the
-    ss x ss samples of a pixel are centred on it.
+    ss x ss samples of a pixel are centred on it. The array is shared between calls: do not modify it.
     """
+    K = np.asarray(K, float)
+    dist = np.asarray(dist, float).ravel()
+    return _ideal_rays(K.tobytes(), dist.tobytes(), tuple(int(x) for x in size), int(ss))
+
+
+@functools.lru_cache(maxsize=4)
+def _ideal_rays(K_bytes, dist_bytes, size, ss) -> np.ndarray:
     import cv2
+
+    K = np.frombuffer(K_bytes).reshape(3, 3)
+    dist = np.frombuffer(dist_bytes)
 
     w, h = size
     v, u = np.mgrid[0:h * ss, 0:w * ss].astype(np.float64)
     uv = np.column_stack([(u.ravel() + 0.5) / ss - 0.5, (v.ravel() + 0.5) / ss - 0.5])
-    xy = cv2.undistortPoints(uv.reshape(-1, 1, 2), np.asarray(K, float), np.asarray(dist, float),
+    xy = cv2.undistortPoints(uv.reshape(-1, 1, 2), K, dist,
                              criteria=(cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 30, 1e-10))
-    return xy.reshape(h * ss, w * ss, 2)
+    out = xy.reshape(h * ss, w * ss, 2)
+    out.flags.writeable = False
+    return out
 
 
 def render_plane(texture, mm_per_px, origin_mm, rays, rvec, tvec, ss=2, background=None) -> np.ndarray:
@@ -198,7 +211,7 @@ def chessboard_photo_set(seed=8, n=20, size=(640, 480), K=None, dist=None, inner
             uv = (rng.choice([0.02, 0.98]) * w, rng.uniform(0.3, 0.7) * h)
             depth = rng.uniform(265, 320)
         else:
-            uv = (rng.uniform(0.33, 0.67) * w, rng.uniform(0.35, 0.65) * h)
+            uv = (rng.uniform(0.22, 0.78) * w, rng.uniform(0.22, 0.78) * h)
         t = board_centre_at_pixel(K, R, uv, depth, centre)
         if kinds[i] != "partial":   # move back until every corner is well inside the image
             for _ in range(40):
@@ -211,7 +224,7 @@ def chessboard_photo_set(seed=8, n=20, size=(640, 480), K=None, dist=None, inner
         blur = {"blurred": rng.uniform(2.6, 3.2)}.get(kinds[i], rng.uniform(0.5, 0.8))
         light = (rng.uniform(0.85, 1.1), rng.uniform(0.0, 0.25), rng.uniform(0, 2 * np.pi), rng.uniform(0.0, 0.3))
         if kinds[i] == "dark":
-            light = (0.35, 0.6, rng.uniform(0, 2 * np.pi), 0.5)
+            light = (0.3, 0.6, rng.uniform(0, 2 * np.pi), 0.5)
         images.append(finish(img, rng, blur, light, noise=rng.uniform(1.5, 3.0)))
         rvecs.append(rv)
         tvecs.append(t)

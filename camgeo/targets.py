@@ -23,9 +23,7 @@ ARUCO_DICTIONARY = "DICT_4X4_50"
 
 
 def _page(paper: str, landscape: bool):
-    import matplotlib
-
-    matplotlib.use(matplotlib.get_backend())  # never switch backends behind the user's back
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     if paper not in PAPER_MM:
@@ -34,6 +32,7 @@ def _page(paper: str, landscape: bool):
     if landscape:
         w, h = h, w
     fig = Figure(figsize=(w / MM_PER_INCH, h / MM_PER_INCH))
+    FigureCanvasAgg(fig)         # so that the page can also be drawn to pixels for a preview
     ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
     ax.set_xlim(0.0, w)
     ax.set_ylim(h, 0.0)          # y down, like an image: (x, y) in mm from the top-left corner
@@ -114,7 +113,7 @@ def charuco_board(squares=(7, 5), square_mm=27.0, marker_mm=20.0):
     return cv2.aruco.CharucoBoard(tuple(squares), float(square_mm), float(marker_mm), dictionary)
 
 
-def charuco_image(squares=(7, 5), square_mm=27.0, marker_mm=20.0, px_per_mm=10) -> np.ndarray:
+def charuco_image(squares=(7, 5), square_mm=27.0, marker_mm=20.0, px_per_mm=6) -> np.ndarray:
     """The board as a uint8 image, ``px_per_mm`` pixels per millimetre, no margin."""
     board = charuco_board(squares, square_mm, marker_mm)
     size = (int(round(squares[0] * square_mm * px_per_mm)), int(round(squares[1] * square_mm * px_per_mm)))
@@ -136,14 +135,14 @@ def charuco_pdf(path, squares=(7, 5), square_mm=27.0, marker_mm=20.0, paper="A4"
         raise ValueError(f"a {cols} x {rows} ChArUco board of {square_mm} mm squares does not fit on {paper}")
     x0, y0 = (w - bw) / 2, 12.0 + square_mm / 2
     ax.imshow(charuco_image(squares, square_mm, marker_mm), cmap="gray", vmin=0, vmax=255,
-              extent=(x0, x0 + bw, y0 + bh, y0), interpolation="nearest")
+              extent=(x0, x0 + bw, y0 + bh, y0), interpolation="none")   # "none": embedded as is in the PDF
     ax.set_xlim(0.0, w)
     ax.set_ylim(h, 0.0)
     _scale_bar_and_notes(ax, w, h, _ruler_lines("top row", square_mm, cols, paper), y0 + bh + square_mm / 2 + 6)
     ax.text(w / 2, 6.0, f"camgeo ChArUco board, {cols} x {rows} squares of {square_mm:g} mm, markers {marker_mm:g} mm, "
             f"{ARUCO_DICTIONARY}", ha="center", va="center", fontsize=8)
     path = Path(path)
-    fig.savefig(path, format="pdf", dpi=300)
+    fig.savefig(path, format="pdf")
     board = charuco_board(squares, square_mm, marker_mm)
     return {"path": path, "figure": fig, "paper": paper, "page_mm": (w, h), "square_mm": float(square_mm),
             "marker_mm": float(marker_mm), "squares": (cols, rows),
