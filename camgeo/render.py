@@ -194,11 +194,9 @@ def chessboard_photo_set(seed=8, n=20, size=(640, 480), K=None, dist=None, inner
     obj = targets.chessboard_geometry(inner, square_mm)
     centre = obj.mean(axis=0)
     kinds = ["good"] * n
-    for i, k in zip((4, 13), ("blurred", "blurred")):
-        kinds[i] = k
-    for i in (7, 16):
-        kinds[i] = "partial"
-    kinds[10] = "dark"
+    for i, k in ((4, "blurred"), (13, "blurred"), (7, "partial"), (16, "partial"), (10, "dark")):
+        if i < n:
+            kinds[i] = k
     w, h = size
     images, rvecs, tvecs, blurs = [], [], [], []
     for i in range(n):

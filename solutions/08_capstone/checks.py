@@ -675,8 +675,6 @@ CHECKS = [
 
 # Branches of the reference that no fixed or random case reaches, and why.
 UNREACHED_BRANCHES = {
-    "residuals": "refine_pose's and calibrate_planar's guard for a trial step of Levenberg-Marquardt that puts a point "
-                 "behind the camera: MINPACK's steps from a good start never do, and no plain-data case can force one",
     "ransac_homography": "the refit on the best consensus set shrinking below 4 inliers: the best set's own 4 points "
                          "are inliers of the refit whenever they were of the sample's fit",
 }
