@@ -19,9 +19,10 @@ def test_registry_lists_every_mirrored_zhang_file_with_its_published_checksum():
     )
     listed = {path: entry.sha256 for (dataset, path), entry in registry.items() if dataset == "zhang1998"}
     assert listed == sums
-    for entry in registry.values():
+    for (dataset, _path), entry in registry.items():
         assert entry.url.startswith("https://") and entry.citation and entry.source
-        assert "efc61433bd3d5b20cd7054f94e0cfa0aecf0b6c6" in entry.url, "URLs must pin a commit"
+        pin = {"zhang1998": "/efc61433bd3d5b20cd7054f94e0cfa0aecf0b6c6/", "opencv_left": "/opencv/opencv/4.10.0/"}[dataset]
+        assert pin in entry.url, "URLs must pin a commit or a release tag"
 
 
 def test_no_data_file_is_committed():
