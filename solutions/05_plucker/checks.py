@@ -17,7 +17,7 @@ import itertools
 
 import numpy as np
 
-from autograder.checks import Check, Contract, allclose, custom, equal, up_to_scale
+from autograder.checks import Check, Contract, allclose, custom, equal, symbolic, up_to_scale
 
 
 # ----------------------------------------------------------------- plain helpers (no answers)
@@ -469,4 +469,25 @@ CHECKS = [
     Check(grade_id="test_recover_camera", function="recover_camera",
           cases=_cases_recover_camera, compare=allclose(rtol=0, atol=1e-7),
           contracts=CONTRACTS["recover_camera"]),
+]
+
+
+# ------------------------------------------------ derivations (graded symbolically) and quick checks
+# A derivation's answer is a sympy object; it crosses the wire as an expression tree and is compared
+# with the reference's in the grader's process (autograder.symbolic), as a function of the symbols
+# the exercise names. A quick check has one case (no arguments) and one right answer.
+_DELTAS = tuple("Delta%d" % k for k in range(1, 7))
+_PLANES = tuple("p%d" % k for k in range(1, 5)) + tuple("q%d" % k for k in range(1, 5))
+
+CHECKS += [
+    Check(grade_id="test_derive_origin_distance", function="derive_origin_distance",
+          cases=lambda rng: [()], compare=symbolic(symbols=_DELTAS)),
+    Check(grade_id="test_derive_plane_meet", function="derive_plane_meet",
+          cases=lambda rng: [()], compare=symbolic(symbols=_PLANES)),
+    Check(grade_id="test_quick_rescale", function="quick_rescale",
+          cases=lambda rng: [()], compare=equal()),
+    Check(grade_id="test_quick_line_dof", function="quick_line_dof",
+          cases=lambda rng: [()], compare=equal()),
+    Check(grade_id="test_quick_two_walls", function="quick_two_walls",
+          cases=lambda rng: [()], compare=equal()),
 ]

@@ -16,7 +16,7 @@ import cv2
 import numpy as np
 import scipy.optimize
 
-from autograder.checks import Check, Contract, allclose, custom, same_rotation, short
+from autograder.checks import Check, Contract, allclose, custom, equal, same_rotation, short, symbolic
 from camgeo.scenes import look_at, random_points_in_box
 
 NO_SOLVERS = ("scipy.optimize",)
@@ -557,4 +557,24 @@ CHECKS = [
           contracts=CONTRACTS['calibrate']),
     Check("test_parameter_covariance", "parameter_covariance", _cases_cov, custom(_covariance_result),
           contracts=CONTRACTS['parameter_covariance']),
+]
+
+
+# ------------------------------------------------ derivations (graded symbolically) and quick checks
+# A derivation's answer is a sympy object; it crosses the wire as an expression tree and is compared
+# with the reference's in the grader's process (autograder.symbolic), as a function of the symbols
+# the exercise names, with the exercise's assumptions. A quick check has one case and one answer.
+CHECKS += [
+    Check(grade_id="test_derive_translation_jacobian", function="derive_translation_jacobian",
+          cases=lambda rng: [()],
+          compare=symbolic(symbols=("alpha", "beta", "gamma", "u0", "v0", "X", "Y", "Z", "t1", "t2", "t3"))),
+    Check(grade_id="test_derive_gain_ratio", function="derive_gain_ratio",
+          cases=lambda rng: [()],
+          compare=symbolic(symbols=("x", "c", "mu"), assumptions={"mu": {"positive": True}})),
+    Check(grade_id="test_quick_behind_camera", function="quick_behind_camera",
+          cases=lambda rng: [()], compare=equal()),
+    Check(grade_id="test_quick_residual_count", function="quick_residual_count",
+          cases=lambda rng: [()], compare=equal()),
+    Check(grade_id="test_quick_noise_double", function="quick_noise_double",
+          cases=lambda rng: [()], compare=equal()),
 ]
