@@ -476,12 +476,12 @@ CHECKS = [
 # A derivation's answer is a sympy object; it crosses the wire as an expression tree and is compared
 # with the reference's in the grader's process (autograder.symbolic), as a function of the symbols
 # the exercise names. A quick check has one case (no arguments) and one right answer.
-_DELTAS = tuple("Delta%d" % k for k in range(1, 7))
+_POINTS = ("A_x", "A_y", "A_z", "B_x", "B_y", "B_z")
 _PLANES = tuple("p%d" % k for k in range(1, 5)) + tuple("q%d" % k for k in range(1, 5))
 
 CHECKS += [
     Check(grade_id="test_derive_origin_distance", function="derive_origin_distance",
-          cases=lambda rng: [()], compare=symbolic(symbols=_DELTAS)),
+          cases=lambda rng: [()], compare=symbolic(symbols=_POINTS)),
     Check(grade_id="test_derive_plane_meet", function="derive_plane_meet",
           cases=lambda rng: [()], compare=symbolic(symbols=_PLANES)),
     Check(grade_id="test_quick_rescale", function="quick_rescale",

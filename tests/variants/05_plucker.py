@@ -279,3 +279,36 @@ def recover_camera(Mt):
     return M
 '''),
 ]
+
+# Issue 13: the derivations (graded symbolically) and the quick checks, written another way.
+HONEST += [
+    ("derive_origin_distance: the norm of the foot of the perpendicular, without Plücker coordinates", '''
+def derive_origin_distance():
+    P = sp.symbols("A_x A_y A_z B_x B_y B_z", real=True)
+    A, B = sp.Matrix(P[:3]), sp.Matrix(P[3:])
+    u = B - A
+    H = A - (A.dot(u) / u.dot(u)) * u        # the point of the line nearest the origin
+    return sp.sqrt(H.dot(H))
+'''),
+    ("derive_plane_meet: direction n_p x n_q and moment p4 n_q - q4 n_p, then the six coordinates", '''
+def derive_plane_meet():
+    p = sp.symbols("p1:5", real=True)
+    q = sp.symbols("q1:5", real=True)
+    n_p, n_q = sp.Matrix(p[:3]), sp.Matrix(q[:3])
+    d = n_p.cross(n_q)
+    m = p[3] * n_q - q[3] * n_p        # X x d for any X with n_p.X = -p4 and n_q.X = -q4
+    return sp.Matrix([m[2], -m[1], -d[0], m[0], -d[1], -d[2]])
+'''),
+    ("quick_rescale: computed from the letters", '''
+def quick_rescale():
+    return "abcd"[1]
+'''),
+    ("quick_line_dof: two points minus two slides", '''
+def quick_line_dof():
+    return 3 + 3 - 1 - 1
+'''),
+    ("quick_two_walls: the letter of rank 3 * 5 - 1", '''
+def quick_two_walls():
+    return {17: "a", 14: "b", 8: "c"}[3 * 5 - 1]
+'''),
+]

@@ -475,3 +475,37 @@ def parameter_covariance(xi, X, uv):
     return cov, float(np.sqrt(sigma2))
 '''),
 ]
+
+# Issue 13: the derivations (graded symbolically) and the quick checks, written another way.
+HONEST += [
+    ("derive_translation_jacobian: the closed form by hand, (1/z) [[alpha, gamma, -(u - u0)], [0, beta, -(v - v0)]]", '''
+def derive_translation_jacobian():
+    al, be, ga, u0, v0, X, Y, Z, t1, t2, t3 = sp.symbols("alpha beta gamma u0 v0 X Y Z t1 t2 t3", real=True)
+    x, y, z = X + t1, Y + t2, Z + t3
+    u_minus_u0, v_minus_v0 = (al * x + ga * y) / z, be * y / z
+    return sp.Matrix([[al, ga, -u_minus_u0], [0, be, -v_minus_v0]]) / z
+'''),
+    ("derive_gain_ratio: L(0) - L(h) = -h g - A h^2 / 2, not simplified", '''
+def derive_gain_ratio():
+    x, c = sp.symbols("x c", real=True)
+    mu = sp.Symbol("mu", positive=True)
+    J, r = 2 * x, x**2 - c
+    A, g = J**2, J * r
+    h = -g / (A + mu)
+    actual = r**2 / 2 - ((x + h)**2 - c)**2 / 2
+    predicted = -h * g - A * h**2 / 2
+    return actual / predicted
+'''),
+    ("quick_behind_camera: the letter of 'raises'", '''
+def quick_behind_camera():
+    return {"pixel": "a", "nan": "b", "raises": "c"}["raises"]
+'''),
+    ("quick_residual_count: two coordinates per point", '''
+def quick_residual_count():
+    return int(np.prod((30, 2)))
+'''),
+    ("quick_noise_double: std scales like sigma", '''
+def quick_noise_double():
+    return {1: "a", 2: "b", 4: "c"}[int(round(np.sqrt(4)))]
+'''),
+]
