@@ -146,6 +146,9 @@ def _grade(spec, res):
     grade_cells = [c for c in src_nb.cells if notebook.nb_meta(c).get("grade")
                    and not notebook.nb_meta(c).get("solution")]
     res["max_score"] = float(sum(float(notebook.nb_meta(c).get("points", 0) or 0) for c in grade_cells))
+    # written answers (graded and solution cells) are graded by hand in the formgrader
+    res["manual_max"] = float(sum(float(notebook.nb_meta(c).get("points", 0) or 0) for c in src_nb.cells
+                                  if notebook.nb_meta(c).get("grade") and notebook.nb_meta(c).get("solution")))
     for c in grade_cells:
         m = notebook.nb_meta(c)
         res["cells"][m["grade_id"]] = {"points": 0.0, "max_points": float(m.get("points", 0) or 0),

@@ -14,7 +14,8 @@ import pathlib
 import re
 
 COLUMNS = ["student_id", "assignment", "score", "max_score", "status", "tampering_suspected",
-           "weak_visible_test", "late", "late_penalty", "final_score", "anomalies", "flags", "reason", "source"]
+           "weak_visible_test", "late", "late_penalty", "final_score", "anomalies", "flags", "reason", "source",
+           "manual_max"]
 
 EXPLAIN_RATES = (
     "*Pass rate* is the share of graded submissions whose trusted check passed (the points). "
@@ -83,7 +84,8 @@ def write_csv(out: pathlib.Path, results):
             w.writerow([r["student"], r["chapter"], "%g" % r["score"], "%g" % r["max_score"], r["status"],
                         "yes" if r.get("tampering") else "no", "yes" if r.get("weak_tests") else "no",
                         r.get("late", ""), "%g" % float(r.get("late_penalty") or 0), "%g" % final,
-                        len(r.get("anomalies", [])), "; ".join(flags_of(r)), _reason(r), r.get("source", "")])
+                        len(r.get("anomalies", [])), "; ".join(flags_of(r)), _reason(r), r.get("source", ""),
+                        "%g" % float(r.get("manual_max") or 0)])
 
 
 def _slug(ch):
