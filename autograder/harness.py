@@ -14,14 +14,17 @@ import nbformat
 from . import wire
 
 WIRE_SRC = (pathlib.Path(__file__).parent / "wire.py").read_text()
+TRIPWIRE_SRC = (pathlib.Path(__file__).parent / "tripwire.py").read_text()
 
 _PRELUDE = r'''
 __ag_wire = {}
 exec(compile(%(src)r, "<autograder wire>", "exec"), __ag_wire)
+__ag_trip = {"__name__": "autograder_tripwire"}
+exec(compile(%(trip)r, "<autograder tripwire>", "exec"), __ag_trip)
 '''
 
 _CALL = r'''
-def __ag_call(name, text, mark):
+def __ag_call(name, text, mark, forbid=()):
     import sys, io, contextlib
     sys.settrace(None)
     sys.setprofile(None)
@@ -33,23 +36,40 @@ def __ag_call(name, text, mark):
         out = {"status": "not-callable", "type": type(f).__name__}
     else:
         results = []
-        for args in w["loads"](text):
-            buf = io.StringIO()
-            try:
-                with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
-                    r = f(*args)
-            except KeyboardInterrupt:
-                raise
-            except BaseException as e:
-                results.append({"raised": [c.__module__ + "." + c.__qualname__ for c in type(e).__mro__],
-                                "msg": str(e)[:300]})
-                continue
-            try:
-                w["encode"](r)
-                results.append({"value": r})
-            except Exception as e:
-                results.append({"unencodable": "%s: %s" % (type(e).__name__, str(e)[:200])})
+        cases = w["loads"](text)
+        guard = __ag_trip["Guard"](forbid, name) if forbid else None
+        fired, unarmed = [], []
+        try:
+            if guard is not None:
+                guard.__enter__()
+                guard.held(f)
+            for args in cases:
+                buf = io.StringIO()
+                try:
+                    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
+                        r = f(*args)
+                except KeyboardInterrupt:
+                    raise
+                except BaseException as e:
+                    results.append({"raised": [c.__module__ + "." + c.__qualname__ for c in type(e).__mro__],
+                                    "msg": str(e)[:300]})
+                    continue
+                finally:
+                    if guard is not None:
+                        guard.problems()
+                try:
+                    w["encode"](r)
+                    results.append({"value": r})
+                except Exception as e:
+                    results.append({"unencodable": "%s: %s" % (type(e).__name__, str(e)[:200])})
+        finally:
+            if guard is not None:
+                guard.__exit__(None, None, None)
+                fired, unarmed = list(guard.fired), list(guard.unarmed)
         out = {"status": "ok", "results": results}
+        if guard is not None:
+            out["forbidden"] = [str(x)[:300] for x in fired[:20]]
+            out["unarmed"] = [str(x)[:200] for x in unarmed[:20]]
     line = mark + w["_json"].dumps(w["encode"](out), separators=(",", ":"), allow_nan=False) + mark
     sys.stdout.write(line + "\n")
     sys.stdout.flush()
@@ -57,15 +77,17 @@ def __ag_call(name, text, mark):
 
 
 def harness_cells(calls, mark):
-    """Code cells for a list of (grade_id, function, cases_wire_text)."""
+    """Code cells for a list of (grade_id, function, cases_wire_text[, forbid])."""
     cells = []
     first = True
-    for gid, function, text in calls:
+    for call in calls:
+        gid, function, text = call[:3]
+        forbid = tuple(call[3]) if len(call) > 3 else ()
         src = ""
         if first:
-            src = _PRELUDE % {"src": WIRE_SRC} + _CALL
+            src = _PRELUDE % {"src": WIRE_SRC, "trip": TRIPWIRE_SRC} + _CALL
             first = False
-        src += "\n__ag_call(%r, %r, %r)\n" % (function, text, mark)
+        src += "\n__ag_call(%r, %r, %r, %r)\n" % (function, text, mark, forbid)
         cells.append((gid, nbformat.v4.new_code_cell(src)))
     return cells
 
@@ -93,6 +115,10 @@ def parse(text, mark, ncases):
         raise HarnessError("malformed result from the kernel")
     if out["status"] == "missing":
         return "missing", None
+    for key in ("forbidden", "unarmed"):
+        v = out.get(key, [])
+        if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
+            raise HarnessError("malformed result from the kernel (%s)" % key)
     if out["status"] == "not-callable":
         return "not-callable", str(out.get("type"))
     res = out.get("results")
@@ -106,3 +132,14 @@ def parse(text, mark, ncases):
                     and all(isinstance(x, str) for x in r["raised"]))):
             raise HarnessError("malformed result entry from the kernel")
     return "ok", res
+
+
+def parse_guard(text, mark):
+    """(fired, unarmed) lists reported by the run-time guard of one check (empty if none)."""
+    try:
+        start = text.find(mark)
+        end = text.find(mark, start + len(mark))
+        out = wire.loads(text[start + len(mark):end])
+        return list(out.get("forbidden", [])), list(out.get("unarmed", []))
+    except Exception:  # noqa: BLE001 - parse() has already judged a malformed result
+        return [], []
