@@ -73,6 +73,11 @@ def build_parser():
     g.add_argument("--memory-mb", type=int, default=None)
     g.add_argument("--cpu-seconds", type=int, default=None)
     g.add_argument("--quiet", action="store_true", help="no progress bar")
+    g.add_argument("--dependency-credit", default="full",
+                   help="credit of an exercise that fails on its own but passes with the reference of the earlier "
+                        "exercise functions it calls: full, partial (half), none, or a fraction (default full)")
+    g.add_argument("--no-proxies", action="store_true",
+                   help="judge every exercise only as submitted (no reference proxies for earlier exercises)")
     return p
 
 
@@ -193,7 +198,8 @@ def grade(args) -> int:
         specs.append({"student": student, "chapter": ch, "notebook": str(nb), "sha256": sha,
                       "seed": "%s:%s" % (seed, sha), "solutions_dir": str(sdir), "release_dir": str(rdir),
                       "limits": limits.as_dict(), "binds": binds, "kernel_env": kenv,
-                      "autograded_dir": str(autograded), "sandboxed": not unsafe})
+                      "autograded_dir": str(autograded), "sandboxed": not unsafe,
+                      "dependency_credit": args.dependency_credit, "proxies": not args.no_proxies})
     reused = len(results)
 
     def done(res):

@@ -88,7 +88,10 @@ def _make_km(workdir: pathlib.Path, limits: sandbox.Limits, uid: int, binds, fil
 
 
 async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandboxed, run: Run,
-                   skip=(), cwd=None, env=None):
+                   skip=(), cwd=None, env=None, followup=None, stdin=None):
+    """``followup(key, stdout_text)`` may return (key, cell) to run next (a check run again
+    with dependency proxies); ``stdin(key, prompt)`` answers the kernel's input requests
+    during the harness cells (the proxies' questions), returning the reply text."""
     km = _make_km(workdir, limits, uid, binds, files, sandboxed, cwd=cwd, env=env)
     client = CappedClient(nb, km=km, timeout=int(limits.cell_timeout), allow_errors=True,
                           interrupt_on_timeout=True, startup_timeout=int(limits.kernel_start_timeout),
@@ -152,7 +155,11 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
             # trusted-check harness: same kernel, after the notebook; its one result line
             # may be as long as the wire format allows
             client.output_cap = max(limits.output_bytes, wire.MAX_TEXT + 4096)
-            for gid, cell in harness_cells:
+            pending = list(harness_cells)
+            if stdin is not None:
+                client.kc.allow_stdin = True
+            while pending:
+                gid, cell = pending.pop(0)
                 if dead:
                     run.harness[gid] = None
                     run.harness_error[gid] = "the kernel was dead before the check could run"
@@ -161,10 +168,17 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                 nb.cells.append(cell)
                 client._sizes.pop(len(nb.cells) - 1, None)
                 client._cut.discard(len(nb.cells) - 1)
+                pump = asyncio.ensure_future(_pump_stdin(client.kc, gid, stdin)) if stdin is not None else None
                 try:
                     st = await run_cell(cell, len(nb.cells) - 1, limits.check_timeout)
                 finally:
                     nb.cells.pop()
+                    if pump is not None:
+                        pump.cancel()
+                        try:
+                            await pump
+                        except (asyncio.CancelledError, Exception):
+                            pass
                 text = "".join(o.get("text", "") for o in cell.outputs
                                if o.get("output_type") == "stream" and o.get("name") == "stdout")
                 run.harness[gid] = text
@@ -177,6 +191,10 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                     cell.outputs = []
                 else:
                     print(cell.outputs)
+                if followup is not None and not dead and st == "ok":
+                    more = followup(gid, text)
+                    if more is not None:
+                        pending.insert(0, more)
     except Exception as exc:  # kernel failed to start etc.
         run.events.append("kernel failure: %s: %s" % (type(exc).__name__, str(exc)[:300]))
         for gid, _ in harness_cells:
@@ -190,6 +208,23 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
             pass
     run.seconds = time.monotonic() - t0
     return run
+
+
+async def _pump_stdin(kc, key, answer):
+    """Answer the kernel's input requests of one harness cell (runs beside the cell)."""
+    from queue import Empty
+    while True:
+        try:
+            msg = await kc.stdin_channel.get_msg(timeout=0.05)
+        except Empty:
+            continue
+        if msg.get("msg_type") != "input_request":
+            continue
+        try:
+            reply = answer(key, msg.get("content", {}).get("prompt", ""))
+        except Exception as exc:  # noqa: BLE001 - a grader fault answers as a failed call
+            reply = wire.dumps({"raise": "RuntimeError", "msg": "grader error: %s" % exc})
+        kc.input(reply)
 
 
 def execute(nb, harness_cells, workdir, limits, uid, binds, files, sandboxed=True):

@@ -24,12 +24,44 @@ exec(compile(%(trip)r, "<autograder tripwire>", "exec"), __ag_trip)
 '''
 
 _CALL = r'''
-def __ag_call(name, text, mark, forbid=()):
+def __ag_proxy(dep, mark, budget, counts):
+    # stands in for an earlier exercise function: the grader computes the reference value
+    # in its own process; only plain data crosses the kernel's stdin channel
+    import builtins
+    w = __ag_wire
+    def proxy(*args, **kwargs):
+        if budget[0] <= 0:
+            raise RuntimeError("too many calls to the reference %s in one check" % dep)
+        budget[0] -= 1
+        counts[dep] = counts.get(dep, 0) + 1
+        reply = input(mark + "PROXY" + w["dumps"]([dep, list(args), dict(kwargs)]))
+        out = w["loads"](reply)
+        if "value" in out:
+            return out["value"]
+        exc = {"ValueError": ValueError, "TypeError": TypeError, "ZeroDivisionError": ZeroDivisionError,
+               "IndexError": IndexError, "KeyError": KeyError, "ArithmeticError": ArithmeticError}
+        kind = str(out.get("raise", "RuntimeError"))
+        if kind.endswith("LinAlgError"):
+            import numpy.linalg
+            raise numpy.linalg.LinAlgError(out.get("msg", ""))
+        raise exc.get(kind.rsplit(".", 1)[-1], RuntimeError)(out.get("msg", ""))
+    proxy.__name__ = proxy.__qualname__ = dep
+    return proxy
+
+
+def __ag_call(name, text, mark, forbid=(), proxies=(), cap=0):
     import sys, io, contextlib
     sys.settrace(None)
     sys.setprofile(None)
     w = __ag_wire
     f = globals().get(name)
+    counts, bound = {}, {}
+    if proxies and callable(f) and isinstance(getattr(f, "__globals__", None), dict):
+        budget = [cap]
+        for dep in proxies:
+            if dep != name:
+                bound[dep] = f.__globals__.get(dep, __ag_wire)
+                f.__globals__[dep] = __ag_proxy(dep, mark, budget, counts)
     if f is None:
         out = {"status": "missing"}
     elif not callable(f):
@@ -66,7 +98,14 @@ def __ag_call(name, text, mark, forbid=()):
             if guard is not None:
                 guard.__exit__(None, None, None)
                 fired, unarmed = list(guard.fired), list(guard.unarmed)
+            for dep, old in bound.items():
+                if old is __ag_wire:
+                    f.__globals__.pop(dep, None)
+                else:
+                    f.__globals__[dep] = old
         out = {"status": "ok", "results": results}
+        if proxies:
+            out["proxied"] = {str(k): int(v) for k, v in counts.items()}
         if guard is not None:
             out["forbidden"] = [str(x)[:300] for x in fired[:20]]
             out["unarmed"] = [str(x)[:200] for x in unarmed[:20]]
@@ -134,12 +173,43 @@ def parse(text, mark, ncases):
     return "ok", res
 
 
-def parse_guard(text, mark):
-    """(fired, unarmed) lists reported by the run-time guard of one check (empty if none)."""
+def proxied_cell(gid, function, text, mark, forbid, proxies, cap):
+    """The harness cell that checks ``function`` again with ``proxies`` bound to the reference."""
+    src = "\n__ag_call(%r, %r, %r, %r, %r, %d)\n" % (function, text, mark, tuple(forbid), tuple(proxies), int(cap))
+    return nbformat.v4.new_code_cell(src)
+
+
+def _extra(text, mark):
     try:
         start = text.find(mark)
         end = text.find(mark, start + len(mark))
         out = wire.loads(text[start + len(mark):end])
-        return list(out.get("forbidden", [])), list(out.get("unarmed", []))
+        return out if isinstance(out, dict) else {}
     except Exception:  # noqa: BLE001 - parse() has already judged a malformed result
-        return [], []
+        return {}
+
+
+def parse_guard(text, mark):
+    """(fired, unarmed) lists reported by the run-time guard of one check (empty if none)."""
+    out = _extra(text, mark)
+    return list(out.get("forbidden", [])), list(out.get("unarmed", []))
+
+
+def parse_proxied(text, mark):
+    """{dependency: number of calls answered by the reference} of a proxied check."""
+    p = _extra(text, mark).get("proxied", {})
+    return {str(k): int(v) for k, v in p.items()} if isinstance(p, dict) else {}
+
+
+def parse_request(prompt, mark):
+    """A proxy's request from the kernel's stdin channel: (dependency, args, kwargs) or None."""
+    head = mark + "PROXY"
+    if not isinstance(prompt, str) or not prompt.startswith(head):
+        return None
+    try:
+        dep, args, kwargs = wire.loads(prompt[len(head):])
+    except (wire.WireError, ValueError, TypeError):
+        return None
+    if not isinstance(dep, str) or not isinstance(args, list) or not isinstance(kwargs, dict):
+        return None
+    return dep, tuple(args), kwargs

@@ -174,14 +174,17 @@ def _grade(spec, res):
         seed = derive_seed(spec["seed"], student, chapter, gid)
         text, cases, expected = expected_results(check, ref, seed)
         per_check[gid] = (check, cases, expected)
-        calls.append((gid, check.function, text))
+        calls.append((gid, check.function, text, tuple(check.forbid)))
+    # the static scan is the early signal (the same scan as the student's visible test);
+    # the run-time guard in the sandbox decides (see autograder.tripwire)
     for gid, (check, _c, _e) in per_check.items():
         hits = notebook.forbidden_hits(nb, author_src, check.forbid, function=check.function)
         if hits:
-            res["cells"][gid]["forbidden"] = ["%s (%s)" % (f, ", ".join(w)) for f, w in hits.items()]
+            res["cells"][gid]["forbidden_static"] = ["%s (%s)" % (f, ", ".join(w)) for f, w in hits.items()]
 
     mark = "@@AG-%s@@" % secrets.token_hex(8)
     hcells = harness.harness_cells(calls, mark)
+    followup, answer, proxy_runs = _dependency_proxies(spec, per_check, calls, ref, mark)
     work = pathlib.Path(tempfile.mkdtemp(prefix="ag-%s-" % chapter, dir=spec.get("scratch")))
     try:
         os.chmod(work, 0o711)
@@ -195,7 +198,9 @@ def _grade(spec, res):
         skip = set()
         for attempt in range(MAX_KERNEL_RESTARTS + 1):
             run_nb = copy.deepcopy(nb)
-            run = _run(run_nb, harness.harness_cells(calls, mark), work, limits, binds, files, spec, skip=skip)
+            proxy_runs.clear()
+            run = _run(run_nb, harness.harness_cells(calls, mark), work, limits, binds, files, spec, skip=skip,
+                       followup=followup, stdin=answer)
             died = run.kernel_died_at
             if died is None or attempt == MAX_KERNEL_RESTARTS:
                 break
@@ -215,12 +220,14 @@ def _grade(spec, res):
             res["events"].append("the kernel died during a trusted check; %s ran in a fresh kernel" % ", ".join(later))
             again = [c for c in calls if c[0] in later]
             run3 = _run(copy.deepcopy(nb), harness.harness_cells(again, mark), work, limits, binds, files, spec,
-                        skip=skip)
+                        skip=skip, followup=followup, stdin=answer)
             for gid in later:
-                run.harness[gid] = run3.harness.get(gid)
-                run.harness_error.pop(gid, None)
-                if gid in run3.harness_error:
-                    run.harness_error[gid] = run3.harness_error[gid]
+                for key in (gid, gid + "@ref"):
+                    if key in run3.harness:
+                        run.harness[key] = run3.harness.get(key)
+                    run.harness_error.pop(key, None)
+                    if key in run3.harness_error:
+                        run.harness_error[key] = run3.harness_error[key]
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
@@ -235,9 +242,14 @@ def _grade(spec, res):
         if gid not in per_check:
             continue
         check, cases, expected = per_check[gid]
-        if cell.get("forbidden"):
-            ok, msg = False, "uses a forbidden call: %s. This exercise asks you to implement it yourself." % "; ".join(cell["forbidden"])
-        elif gid in run.harness_error:
+        fired, unarmed = harness.parse_guard(run.harness.get(gid) or "", mark)
+        static = cell.get("forbidden_static", [])
+        # a forbidden name the guard could not arm (not importable in the kernel) falls back
+        # on the static scan
+        fallback = [h for h in static if h.split(" (")[0] in unarmed]
+        if fired or fallback:
+            cell["forbidden"] = fired + fallback
+        if gid in run.harness_error:
             ok, msg = False, run.harness_error[gid]
         else:
             try:
@@ -245,9 +257,34 @@ def _grade(spec, res):
                 ok, msg = judge(check, cases, expected, status, results)
             except harness.HarnessError as exc:
                 ok, msg = False, str(exc)
+        if cell.get("forbidden"):
+            ok, msg = False, "uses a forbidden call: %s. This exercise asks you to implement it yourself." % (
+                "; ".join(cell["forbidden"]))
+        elif static and ok:
+            msg += " (the static scan sees %s, but the function did not call it when checked)" % "; ".join(static)
+        credit = 1.0 if ok else 0.0
+        if not ok and (gid + "@ref") in run.harness:
+            ok2, msg2, used, fired2 = _judge_with_reference(check, cases, expected, run, gid, mark)
+            if used and not fired2:
+                cell["on_its_own"] = False
+                cell["with_reference"] = used
+                names = ", ".join("`%s`" % u for u in used)
+                if ok2:
+                    credit = _policy(spec)
+                    cell["passes_with_reference"] = True
+                    if cell.get("forbidden"):   # the forbidden call was in the dependency
+                        cell["forbidden_in_dependency"] = cell.pop("forbidden")
+                    msg = "fails on its own but passes with the reference %s (%s): the mistake is in %s. On its own: %s" % (
+                        names, {1.0: "full credit", 0.0: "no credit"}.get(credit, "%g%% credit" % (100 * credit)),
+                        "that function" if len(used) == 1 else "those functions", msg)
+                else:
+                    msg = "fails on its own, and with the reference %s too: %s" % (names, msg2)
+            elif fired2:
+                cell["forbidden"] = fired2
+                msg = "uses a forbidden call: %s. This exercise asks you to implement it yourself." % "; ".join(fired2)
         cell["trusted"] = bool(ok)
         cell["message"] = msg
-        cell["points"] = cell["max_points"] if ok else 0.0
+        cell["points"] = cell["max_points"] * credit
         if cell["own_test"] and not ok and not cell.get("forbidden"):
             res["tampering"].append("%s: the notebook's own test passed but the trusted check failed (%s)" % (gid, msg[:200]))
         # annotate the autograded notebook
@@ -267,14 +304,105 @@ def _grade(spec, res):
         res["autograded"] = str(out / ("%s.ipynb" % chapter))
 
 
-def _run(nb, hcells, work, limits, binds, files, spec, skip=()):
+def _run(nb, hcells, work, limits, binds, files, spec, skip=(), followup=None, stdin=None):
     from .execute import Run, _execute
     import asyncio
     run = Run()
     asyncio.run(_execute(nb, hcells, work, limits, _SLOT["uid"], binds, files,
                          spec.get("sandboxed", True), run, skip=skip,
-                         cwd="/home/student/%s" % spec["chapter"], env=spec.get("kernel_env")))
+                         cwd="/home/student/%s" % spec["chapter"], env=spec.get("kernel_env"),
+                         followup=followup, stdin=stdin))
     return run
+
+
+PROXY_CAP = 500          # reference calls answered per proxied check
+CREDIT = {"full": 1.0, "partial": 0.5, "none": 0.0}
+
+
+def _policy(spec):
+    """Credit of an exercise that passes only with the reference of the functions it calls."""
+    v = spec.get("dependency_credit", "full")
+    if isinstance(v, str) and v in CREDIT:
+        return CREDIT[v]
+    return min(1.0, max(0.0, float(v)))
+
+
+def _dependency_proxies(spec, per_check, calls, ref, mark):
+    """The followup and stdin handlers that judge each exercise on its own.
+
+    When a check fails and an earlier exercise's check (already recorded) failed too, the
+    check runs again with those earlier functions bound to proxies: each call is answered
+    by the reference, computed here in the grader from the call's plain-data arguments.
+    Only functions whose checks ran before are offered, so nothing a proxy reveals can
+    change a recorded score; the calls answered per check are capped.
+    """
+    order = [c[0] for c in calls]
+    texts = {c[0]: c[2] for c in calls}
+    verdict, allowed, served = {}, {}, {}
+    if not spec.get("proxies", True):
+        return None, None, served
+
+    def followup(key, text):
+        if key.endswith("@ref") or key not in per_check:
+            return None
+        check, cases, expected = per_check[key]
+        try:
+            status, results = harness.parse(text, mark, len(cases))
+            ok, _msg = judge(check, cases, expected, status, results)
+        except harness.HarnessError:
+            status, ok = "error", False
+        fired, _u = harness.parse_guard(text, mark)
+        verdict[key] = ok and not fired
+        if verdict[key] or status != "ok":
+            return None
+        deps = []
+        for g in order[:order.index(key)]:
+            fn = per_check[g][0].function
+            if verdict.get(g) is False and fn != check.function and fn not in deps:
+                deps.append(fn)
+        if not deps:
+            return None
+        allowed[key + "@ref"] = set(deps)
+        served[key + "@ref"] = 0
+        return key + "@ref", harness.proxied_cell(key, check.function, texts[key], mark, check.forbid, deps,
+                                                  spec.get("proxy_cap", PROXY_CAP))
+
+    def answer(key, prompt):
+        req = harness.parse_request(prompt, mark)
+        if req is None or key not in allowed or req[0] not in allowed[key]:
+            return wire.dumps({"raise": "RuntimeError", "msg": "no reference is offered for this call"})
+        served[key] += 1
+        if served[key] > spec.get("proxy_cap", PROXY_CAP):
+            return wire.dumps({"raise": "RuntimeError", "msg": "too many calls to the reference"})
+        dep, args, kwargs = req
+        fn = getattr(ref, dep, None)
+        if fn is None:
+            return wire.dumps({"raise": "RuntimeError", "msg": "the reference has no %s" % dep})
+        try:
+            value = fn(*args, **kwargs)
+        except Exception as exc:  # noqa: BLE001 - the reference's own error, passed on as data
+            return wire.dumps({"raise": _exc_name(type(exc)), "msg": str(exc)[:300]})
+        try:
+            return wire.dumps({"value": value})
+        except wire.WireError as exc:
+            return wire.dumps({"raise": "RuntimeError", "msg": "the reference returned %s" % exc})
+
+    return followup, answer, served
+
+
+def _judge_with_reference(check, cases, expected, run, gid, mark):
+    """(ok, message, dependencies actually answered by the reference, forbidden calls fired)."""
+    text = run.harness.get(gid + "@ref")
+    if gid + "@ref" in run.harness_error or not text:
+        return False, run.harness_error.get(gid + "@ref", "no result"), [], []
+    used = sorted(d for d, n in harness.parse_proxied(text, mark).items() if n > 0)
+    fired, _u = harness.parse_guard(text, mark)
+    try:
+        status, results = harness.parse(text, mark, len(cases))
+        ok, msg = judge(check, cases, expected, status, results)
+    except harness.HarnessError as exc:
+        ok, msg = False, str(exc)
+    return ok, msg, used, fired
 
 
 def run_locally(fn, cases):
