@@ -76,6 +76,9 @@ def build_parser():
     g.add_argument("--dependency-credit", default="full",
                    help="credit of an exercise that fails on its own but passes with the reference of the earlier "
                         "exercise functions it calls: full, partial (half), none, or a fraction (default full)")
+    g.add_argument("--similarity-threshold", type=float, default=0.5,
+                   help="report pairs of submissions (and submissions and the reference) whose answer cells are "
+                        "at least this similar, 0..1 (default 0.5; 0 turns the similarity report off)")
     g.add_argument("--no-proxies", action="store_true",
                    help="judge every exercise only as submitted (no reference proxies for earlier exercises)")
     return p
@@ -271,7 +274,12 @@ def grade(args) -> int:
             "limits": "CPU %ds, memory %d MB, %d processes, files %d MB, %gs per cell, %gs per notebook" % (
                 limits.cpu_seconds, limits.memory_bytes >> 20, limits.nproc, limits.fsize_bytes >> 20,
                 limits.cell_timeout, limits.notebook_timeout)}
-    report.write_all(out, list(results.values()), problems, meta)
+    sim = None
+    if args.similarity_threshold > 0:
+        from . import similarity
+        sim = similarity.class_similarity(found, sdir, rdir, args.similarity_threshold)
+        meta["similarity_threshold"] = args.similarity_threshold
+    report.write_all(out, list(results.values()), problems, meta, similarity=sim)
     n_bad = sum(r["status"] != "graded" for r in results.values())
     print("autograder: %d submissions (%d graded now, %d from the previous run), %d could not be graded; "
           "see %s" % (len(results), len(specs), reused, n_bad, out / "report.html"), file=sys.stderr)

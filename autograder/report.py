@@ -157,12 +157,43 @@ def md_to_html(md: str) -> str:
     return "\n".join(out)
 
 
-def write_all(out: pathlib.Path, results, problems, meta):
+def write_all(out: pathlib.Path, results, problems, meta, similarity=None):
     results = sorted(results, key=lambda r: (r["chapter"], r["student"]))
     write_csv(out, results)
-    md = class_report(results, problems, meta)
+    md = class_report(results, problems, meta) + dependency_section(results)
+    page = md_to_html(md)
+    if similarity is not None:
+        md, page = _with_similarity(md, page, similarity, meta.get("similarity_threshold", 0.5))
     (out / "report.md").write_text(md)
-    (out / "report.html").write_text(md_to_html(md))
+    (out / "report.html").write_text(page)
     histogram(out, results)
-    (out / "results.json").write_text(json.dumps({"meta": meta, "problems": problems, "results": results},
-                                                 indent=1, default=str))
+    (out / "results.json").write_text(json.dumps({"meta": meta, "problems": problems, "results": results,
+                                                  "similarity": similarity}, indent=1, default=str))
+
+
+def dependency_section(results):
+    """Exercises judged with the reference of the earlier exercise functions they call."""
+    L = ["## Judged on their own", "",
+         "An exercise that fails as submitted is checked again with the earlier exercise functions whose "
+         "own checks failed replaced by the reference (computed by the grader): \"fails on its own\" or "
+         "\"passes with the reference\" (credit as set by --dependency-credit).", ""]
+    n = 0
+    for r in results:
+        for g, c in r.get("cells", {}).items():
+            if c.get("with_reference"):
+                n += 1
+                names = ", ".join("`%s`" % u for u in c["with_reference"])
+                L.append("- %s / %s: %s %s (%g / %g points)" % (
+                    r["student"], r["chapter"], g,
+                    "fails on its own; passes with the reference %s" % names if c.get("passes_with_reference")
+                    else "fails on its own, and with the reference %s too" % names, c["points"], c["max_points"]))
+    if not n:
+        L.append("None.")
+    L.append("")
+    return "\n".join(L)
+
+
+def _with_similarity(md, page, similarity, threshold):
+    """The report with its similarity section (autograder.similarity): Markdown list, HTML side by side."""
+    from . import similarity as sim
+    return md + "\n" + sim.markdown(similarity, threshold), page + "\n" + sim.html_section(similarity, threshold)
