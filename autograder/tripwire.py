@@ -75,13 +75,13 @@ def _trip_callable(guard, name, orig, names):
         __slots__ = ()
 
         def __call__(self, *a, **k):
-            if guard._internal(_sys._getframe(1), names):
+            if not guard._armed or guard._internal(_sys._getframe(1), names):
                 return orig(*a, **k)
             guard.fire(name)
             raise ForbiddenCallError("%s is forbidden in this exercise" % name)
 
         def __getattr__(self, attr):
-            if guard._internal(_sys._getframe(1), names):
+            if not guard._armed or guard._internal(_sys._getframe(1), names):
                 return getattr(orig, attr)
             guard.fire(name)
             raise ForbiddenCallError("%s is forbidden in this exercise" % name)
@@ -90,7 +90,12 @@ def _trip_callable(guard, name, orig, names):
             return "<tripwire for %s>" % name
 
     Tripwire.__name__ = Tripwire.__qualname__ = "Tripwire"
-    return Tripwire()
+    t = Tripwire()
+    _ORIG[id(t)] = (t, orig)
+    return t
+
+
+_ORIG = {}   # id(tripwire) -> (tripwire, what it stands for), across checks
 
 
 def _trip_module(guard, name, orig, names):
@@ -98,12 +103,13 @@ def _trip_module(guard, name, orig, names):
         def __getattr__(self, attr):
             if attr.startswith("__") and attr.endswith("__"):
                 raise AttributeError(attr)
-            if guard._internal(_sys._getframe(1), names):
+            if not guard._armed or guard._internal(_sys._getframe(1), names):
                 return getattr(orig, attr)
             guard.fire(name if not attr else "%s.%s" % (name, attr))
             raise ForbiddenCallError("%s is forbidden in this exercise" % name)
 
     m = TripModule(orig.__name__)
+    _ORIG[id(m)] = (m, orig)
     return m
 
 
@@ -165,6 +171,7 @@ class Guard:
         self._blocker = None
         self._prev_profile = None
         self._threading = None
+        self._mods = {}
 
     # -------------------------------------------------------------- bookkeeping
     def fire(self, name):
@@ -210,7 +217,16 @@ class Guard:
                 self._add(obj, dotted)
 
     def _add(self, obj, name):
-        if id(obj) in self._targets or isinstance(obj, _TripMixin):
+        if id(obj) in self._targets:
+            return
+        if isinstance(obj, _TripMixin):
+            # left behind by an earlier check (a module re-imported then): watched and swapped
+            # like the original, which is watched too
+            self._targets[id(obj)] = (obj, name)
+            self._names[id(obj)] = {name.rsplit(".", 1)[-1]}
+            real = _ORIG.get(id(obj), (None, None))[1]
+            if real is not None and not isinstance(real, _TripMixin):
+                self._add(real, name)
             return
         self._targets[id(obj)] = (obj, name)
         short = name.rsplit(".", 1)[-1]
@@ -239,10 +255,15 @@ class Guard:
         return t
 
     def _swap_all(self):
-        objs = [o for o, _n in self._targets.values()]
+        # what a forbidden module defines (its classes, their methods) is watched by the profile
+        # and by held(); swapping the module objects and the named functions is enough to turn
+        # every lookup through a module into a tripwire, and keeps the heap scan short
+        objs = [o for o, n in self._targets.values() if n in self.forbid or isinstance(o, _types.ModuleType)]
         if not objs:
             return
         mine = {id(self._targets), id(self._swaps), id(self._trips), id(self.__dict__), id(objs)}
+        mine.update(id(t) for t in self._targets.values())
+        mine.update(id(t) for t in _ORIG.values())
         frame = _sys._getframe()
         tuples, dicts = [], []
         for holder in _gc.get_referrers(*objs):
@@ -268,14 +289,15 @@ class Guard:
             elif isinstance(holder, tuple):
                 tuples.append(holder)
         del objs
-        # a class's own dictionary must be changed through setattr (the type caches lookups)
+        # a class's own dictionary must be changed through setattr (the type caches lookups);
+        # only a dict with a "__module__" key that is no module's namespace can be one
         owners = {}
-        if dicts:
-            ids = {id(d) for d in dicts}
-            for owner in _gc.get_referrers(*dicts):
+        maybe = [d for d in dicts if "__module__" in d and not _is_module_dict(d)]
+        if maybe:
+            for owner in _gc.get_referrers(*maybe):
                 if isinstance(owner, type):
-                    for d in dicts:
-                        if id(d) in ids and _owns(owner, d):
+                    for d in maybe:
+                        if _owns(owner, d):
                             owners[id(d)] = owner
         for d in dicts:
             for k, v in list(d.items()):
@@ -320,10 +342,12 @@ class Guard:
             except Exception:  # noqa: BLE001 - restore what can be restored
                 pass
         self._swaps = []
-        # tripwires copied elsewhere during the check (a module re-imported from the
-        # extension's saved dictionary, a list built from a swapped dict) are put back too
+        # tripwires copied into a module imported during the check (from an extension's saved
+        # dictionary) are put back too; any other copy left behind is harmless: a tripwire
+        # whose guard is disarmed passes every call through
         back = {id(t): self._targets[i][0] for i, t in self._trips.items()}
-        trips = list(self._trips.values())
+        changed = {k: id(v) for k, v in list(_sys.modules.items())} != self._mods
+        trips = list(self._trips.values()) if changed else []
         if trips:
             for holder in _gc.get_referrers(*trips):
                 try:
@@ -390,6 +414,7 @@ class Guard:
     # ---------------------------------------------------------------- arm/disarm
     def __enter__(self):
         self._collect()
+        self._mods = {k: id(v) for k, v in list(_sys.modules.items())}
         self._swap_all()
         if self._module_names:
             self._blocker = _Blocker(self, self._module_names)
@@ -488,6 +513,12 @@ class Guard:
         for h in hits:
             self.fire(h)
         return hits
+
+
+def _is_module_dict(d):
+    name = d.get("__name__")
+    m = _sys.modules.get(name) if isinstance(name, str) else None
+    return m is not None and getattr(m, "__dict__", None) is d
 
 
 def _owns(owner, d):
