@@ -165,6 +165,7 @@ class Guard:
         self._trips = {}          # id(original) -> tripwire
         self._c_keys = {}         # (qualname, doc) -> name, for C functions (reload-proof)
         self._codes = {}          # code key -> name, for Python functions
+        self._code_ids = {}       # code object -> name
         self._dirs = ()           # (path prefix, name) of forbidden modules' files
         self._module_names = []
         self._names = {}          # id(original) -> names under which code may call it
@@ -236,12 +237,20 @@ class Guard:
         for fn in (obj, getattr(obj, "_implementation", None), getattr(obj, "__wrapped__", None)):
             code = getattr(fn, "__code__", None)   # NumPy's dispatchers wrap a Python function
             if isinstance(code, _types.CodeType):
-                self._codes[(code.co_filename, code.co_name, code.co_firstlineno)] = name
+                self._add_code(code, name)
         if isinstance(obj, type):
             for v in vars(obj).values():
                 c = getattr(getattr(v, "__func__", v), "__code__", None)
                 if isinstance(c, _types.CodeType):
-                    self._codes[(c.co_filename, c.co_name, c.co_firstlineno)] = name
+                    self._add_code(c, name)
+
+    def _add_code(self, code, name):
+        # a code object from a real file is known by its place (a reloaded module makes new
+        # code objects at the same place); one made from a string (a namedtuple's __new__,
+        # "<string>" line 1, like every other) only by identity
+        self._code_ids[code] = name
+        if _os.path.isfile(code.co_filename):
+            self._codes[(code.co_filename, code.co_name, code.co_firstlineno)] = name
 
     # ------------------------------------------------------------------- swaps
     def _trip_for(self, obj):
@@ -393,7 +402,7 @@ class Guard:
                 self.fire(name)
         elif event == "call":
             code = frame.f_code
-            name = self._codes.get((code.co_filename, code.co_name, code.co_firstlineno))
+            name = self._code_ids.get(code) or self._codes.get((code.co_filename, code.co_name, code.co_firstlineno))
             if name is None and self._dirs:
                 name = self._in_dirs(code.co_filename)
             if name is not None:

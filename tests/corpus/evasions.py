@@ -114,6 +114,10 @@ EVASIONS = [
     ("cross_apply_along_axis", HEAD + "_c = (np.cross,)\ndef line(p, q):\n"
                                       "    return np.apply_along_axis(lambda a: _c[0](a[:3], a[3:]), 0, np.r_[p, q])",
      "line", NO_CROSS, "caught"),
+    ("optimize_saved_function", HEAD + "from scipy.optimize import least_squares as _ls\n"
+                                       "def invert(A):\n    n = len(A)\n"
+                                       "    r = _ls(lambda x: (A @ x.reshape(n, n) - np.eye(n)).ravel(), np.zeros(n * n), xtol=1e-15, ftol=1e-15, gtol=1e-15)\n"
+                                       "    return r.x.reshape(n, n)", "invert", ("scipy.optimize",), "caught"),
     ("cross_attrgetter", HEAD + "import operator\ndef line(p, q):\n    return operator.attrgetter('cr' + 'oss')(np)(p, q)",
      "line", NO_CROSS, "caught"),
 ]
@@ -148,6 +152,13 @@ HONEST_LOOKALIKES = [
                                       "                   for j in range(3)] for i in range(3)])\n"
                                       "    return C.T / functools.reduce(lambda x, y: x * y, [np.linalg.det(A)])",
      "invert", NO_INV, "honest"),
+    # a namedtuple's __new__ is code made from a string, like scipy.optimize's own namedtuples
+    ("honest_namedtuple_under_module_forbid", HEAD + "import collections\n_Pair = collections.namedtuple('_Pair', 'a b')\n"
+                                                     "import scipy.optimize\n"
+                                                     "def invert(A):\n    p = _Pair(np.linalg.det(A), A)\n"
+                                                     "    C = np.array([[(-1) ** (i + j) * np.linalg.det(np.delete(np.delete(p.b, i, 0), j, 1))\n"
+                                                     "                   for j in range(3)] for i in range(3)])\n"
+                                                     "    return C.T / p.a", "invert", ("scipy.optimize",), "honest"),
     ("honest_cross_by_hand_with_getattr", HEAD + "def line(p, q):\n    sk = getattr(np, 'array')\n"
                                                  "    K = sk([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]])\n"
                                                  "    return K @ q", "line", NO_CROSS, "honest"),
