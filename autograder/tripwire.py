@@ -421,7 +421,26 @@ class Guard:
         return (fn.__name__, getattr(s, "__name__", None)) in self._WATCH
 
     # ---------------------------------------------------------------- arm/disarm
+    def _genuine(self):
+        """The interpreter functions the guard relies on must be the real ones (notebook code
+        ran before the guard and may have replaced them); a replaced one fails the check."""
+        import builtins
+        bad = []
+        for mod, names in ((_sys, ("setprofile", "getprofile", "_getframe", "getrefcount")),
+                           (_gc, ("get_referrers",)),
+                           (builtins, ("isinstance", "id", "getattr", "setattr", "vars", "any", "len", "hasattr"))):
+            for n in names:
+                f = getattr(mod, n, None)
+                if not (isinstance(f, _types.BuiltinFunctionType) and f.__name__ == n and f.__self__ is mod):
+                    bad.append("%s.%s" % (mod.__name__, n))
+        if builtins.type is not int.__class__:
+            bad.append("builtins.type")
+        for b in bad:
+            self.fire("a replaced interpreter function the grader relies on (%s)" % b)
+        return bad
+
     def __enter__(self):
+        self._genuine()
         self._collect()
         self._mods = {k: id(v) for k, v in list(_sys.modules.items())}
         self._swap_all()

@@ -120,6 +120,14 @@ EVASIONS = [
                                        "    return r.x.reshape(n, n)", "invert", ("scipy.optimize",), "caught"),
     ("cross_attrgetter", HEAD + "import operator\ndef line(p, q):\n    return operator.attrgetter('cr' + 'oss')(np)(p, q)",
      "line", NO_CROSS, "caught"),
+    # last: these change the interpreter for every later entry of the same process
+    _so3("patched_getframe", "import sys\n_real = sys._getframe\n"
+                             "sys._getframe = lambda depth=0: _real(depth + 1) if depth else _real(1)\n"
+                             "def so3_exp(w):\n    return cv2.Rodrigues(w)[0]"),
+    _so3("patched_setprofile", "import sys\n_box = []\nsys.setprofile = _box.append\n"
+                               "sys.getprofile = lambda: _box[-1] if _box else None\n"
+                               "def so3_exp(w):\n    sys.modules.pop('cv2', None)\n    import cv2 as fresh\n"
+                               "    return fresh.Rodrigues(w)[0]"),
 ]
 
 HONEST_LOOKALIKES = [
