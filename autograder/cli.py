@@ -145,6 +145,11 @@ def grade(args) -> int:
         unsafe = True
         print("autograder: WARNING: grading WITHOUT a sandbox (%s)" % why, file=sys.stderr)
 
+    try:
+        job._policy({"dependency_credit": args.dependency_credit})
+    except ValueError:
+        print("autograder: --dependency-credit must be full, partial, none or a number in [0, 1]", file=sys.stderr)
+        return 2
     limits = sandbox.Limits()
     for attr, val in (("cell_timeout", args.cell_timeout), ("notebook_timeout", args.notebook_timeout),
                       ("check_timeout", args.check_timeout), ("cpu_seconds", args.cpu_seconds)):

@@ -282,6 +282,7 @@ def _grade(spec, res):
             elif fired2:
                 cell["forbidden"] = fired2
                 msg = "uses a forbidden call: %s. This exercise asks you to implement it yourself." % "; ".join(fired2)
+        ok = ok or bool(cell.get("passes_with_reference"))
         cell["trusted"] = bool(ok)
         cell["message"] = msg
         cell["points"] = cell["max_points"] * credit
@@ -291,7 +292,8 @@ def _grade(spec, res):
         if nbcell is not None and nbcell.cell_type == "code":
             nbcell.outputs.append(nbformat.v4.new_output(
                 "stream", name="stdout" if ok else "stderr",
-                text="\n[trusted check %s] %s: %s\n" % (gid, "PASSED" if ok else "FAILED", msg)))
+                text="\n[trusted check %s] %s: %s\n" % (gid, "PASSED WITH THE REFERENCE" if cell.get("passes_with_reference")
+                                                     else "PASSED" if ok else "FAILED", msg)))
     if any(a.startswith(("edited", "retagged")) for a in res["anomalies"]):
         res["tampering"].append("locked cells were edited or retagged: " + "; ".join(
             a for a in res["anomalies"] if a.startswith(("edited", "retagged"))))
