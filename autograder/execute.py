@@ -61,6 +61,7 @@ class Run:
         self.kernel_died_at = None
         self.harness = {}          # grade_id -> raw text or None
         self.harness_error = {}    # grade_id -> message
+        self.check_seconds = {}    # grade_id (and grade_id@ref) -> wall seconds of its harness cell
         self.seconds = 0.0
 
 
@@ -182,6 +183,7 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                 text = "".join(o.get("text", "") for o in cell.outputs
                                if o.get("output_type") == "stream" and o.get("name") == "stdout")
                 run.harness[gid] = text
+                run.check_seconds[gid] = time.monotonic() - started
                 if st == "timeout":
                     run.harness_error[gid] = "the function did not return within %.0f s" % limits.check_timeout
                 elif st == "died":

@@ -71,10 +71,14 @@ def __ag_call(name, text, mark, forbid=(), proxies=(), cap=0):
         cases = w["loads"](text)
         guard = __ag_trip["Guard"](forbid, name) if forbid else None
         fired, unarmed = [], []
+        import time as _time
+        spent = 0.0
         try:
             if guard is not None:
+                t0 = _time.process_time()
                 guard.__enter__()
                 guard.held(f)
+                spent += _time.process_time() - t0
             for args in cases:
                 buf = io.StringIO()
                 try:
@@ -96,7 +100,9 @@ def __ag_call(name, text, mark, forbid=(), proxies=(), cap=0):
                     results.append({"unencodable": "%s: %s" % (type(e).__name__, str(e)[:200])})
         finally:
             if guard is not None:
+                t0 = _time.process_time()
                 guard.__exit__(None, None, None)
+                spent += _time.process_time() - t0
                 fired, unarmed = list(guard.fired), list(guard.unarmed)
             for dep, old in bound.items():
                 if old is __ag_wire:
@@ -109,6 +115,7 @@ def __ag_call(name, text, mark, forbid=(), proxies=(), cap=0):
         if guard is not None:
             out["forbidden"] = [str(x)[:300] for x in fired[:20]]
             out["unarmed"] = [str(x)[:200] for x in unarmed[:20]]
+            out["guard_seconds"] = float(spent)
     line = mark + w["_json"].dumps(w["encode"](out), separators=(",", ":"), allow_nan=False) + mark
     sys.stdout.write(line + "\n")
     sys.stdout.flush()
@@ -193,6 +200,12 @@ def parse_guard(text, mark):
     """(fired, unarmed) lists reported by the run-time guard of one check (empty if none)."""
     out = _extra(text, mark)
     return list(out.get("forbidden", [])), list(out.get("unarmed", []))
+
+
+def parse_guard_seconds(text, mark):
+    """CPU seconds the kernel spent arming and disarming the guard of one check."""
+    v = _extra(text, mark).get("guard_seconds", 0.0)
+    return float(v) if isinstance(v, (int, float)) else 0.0
 
 
 def parse_proxied(text, mark):

@@ -243,6 +243,10 @@ def _grade(spec, res):
             continue
         check, cases, expected = per_check[gid]
         fired, unarmed = harness.parse_guard(run.harness.get(gid) or "", mark)
+        if check.forbid:
+            cell["guard_seconds"] = round(harness.parse_guard_seconds(run.harness.get(gid) or "", mark), 4)
+        if (gid + "@ref") in run.check_seconds:
+            cell["proxy_seconds"] = round(run.check_seconds[gid + "@ref"], 3)
         static = cell.get("forbidden_static", [])
         # a forbidden name the guard could not arm (not importable in the kernel) falls back
         # on the static scan
