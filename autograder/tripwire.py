@@ -49,6 +49,22 @@ class ForbiddenCallError(RuntimeError):
     """Raised by a tripwire: the exercise's check forbids this call."""
 
 
+def _library_roots():
+    """The interpreter's prefixes and the read-only folders on sys.path (in the sandbox: the
+    course's shared package camgeo), whose code the student cannot have written."""
+    roots = set(_PREFIXES)
+    for p in _sys.path:
+        try:
+            if p and _os.path.isdir(p) and not _os.access(p, _os.W_OK):
+                roots.add(_os.path.realpath(p) + _os.sep)
+        except (OSError, TypeError, ValueError):
+            pass
+    return tuple(sorted(roots))
+
+
+_ROOTS = [_PREFIXES]
+
+
 def _is_library_frame(frame):
     """Code of an installed module, run in that module's own namespace."""
     if frame is None:
@@ -63,7 +79,18 @@ def _is_library_frame(frame):
     if not isinstance(f, str) or not fn:
         return False
     rf = _os.path.realpath(fn)
-    return rf.startswith(_PREFIXES) and _os.path.isfile(rf)
+    if not _os.path.isfile(rf):
+        return False
+    if rf.startswith(_ROOTS[0]):
+        return True
+    d = _os.path.dirname(rf)
+    ro = _READONLY.get(d)
+    if ro is None:
+        ro = _READONLY[d] = not _os.access(d, _os.W_OK) and not _os.access(rf, _os.W_OK)
+    return ro
+
+
+_READONLY = {}   # folder -> whether the kernel cannot write there (the course's shared package)
 
 
 class _TripMixin:
@@ -180,6 +207,8 @@ class Guard:
             self.fired.append(name)
 
     def _internal(self, frame, names):
+        if self._dirs and self._inside_forbidden(frame):
+            return True   # a forbidden module using its own parts: its entry point was judged
         if not _is_library_frame(frame):
             return False
         co = frame.f_code.co_names
@@ -322,6 +351,8 @@ class Guard:
                         continue
                     d[k] = t
                     self._swaps.append(("dict", d, k, v, t))
+                    if isinstance(k, str) and _is_module_dict(d):
+                        self._names[id(v)].add(k)   # the name a library's code calls it by
         if tuples:
             ids = {id(t) for t in tuples}
             for fn in _gc.get_referrers(*tuples):
@@ -374,6 +405,14 @@ class Guard:
                     pass
 
     # ----------------------------------------------------------------- monitor
+    def _inside_forbidden(self, frame, depth=64):
+        """Whether a forbidden module's code is on the stack below ``frame`` (inclusive)."""
+        while frame is not None and depth > 0:
+            if self._in_dirs(frame.f_code.co_filename):
+                return True
+            frame, depth = frame.f_back, depth - 1
+        return False
+
     def _in_dirs(self, fn):
         for d, n in self._dirs:
             if fn == d or (d.endswith(_os.sep) and fn.startswith(d)):
@@ -398,6 +437,8 @@ class Guard:
                             if mod == n or mod.startswith(n + "."):
                                 name = "%s.%s" % (n, arg.__qualname__)
                                 break
+            if name is not None and self._dirs and self._inside_forbidden(frame):
+                return   # called from within a forbidden module: its entry point was judged already
             if name is not None and not self._internal(frame, {name.rsplit(".", 1)[-1]}):
                 self.fire(name)
         elif event == "call":
@@ -407,9 +448,9 @@ class Guard:
                 name = self._in_dirs(code.co_filename)
             if name is not None:
                 back = frame.f_back
-                if back is not None and (back.f_code in _OWN_CODES or self._in_dirs(back.f_code.co_filename)):
-                    return   # through a tripwire that judged the call internal, or a forbidden
-                    # module calling itself (its entry point was judged already)
+                if back is not None and (back.f_code in _OWN_CODES or (self._dirs and self._inside_forbidden(back))):
+                    return   # through a tripwire that judged the call internal, or from within a
+                    # forbidden module (its entry point was judged already)
                 if not self._internal(back, {code.co_name, name.rsplit(".", 1)[-1]}):
                     self.fire(name)
 
@@ -440,6 +481,7 @@ class Guard:
         return bad
 
     def __enter__(self):
+        _ROOTS[0] = _library_roots()
         self._genuine()
         self._collect()
         self._mods = {k: id(v) for k, v in list(_sys.modules.items())}

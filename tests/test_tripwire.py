@@ -77,7 +77,8 @@ def _real_02(tmp_path):
 @pytest.mark.skipif(not (REPO / "notebooks" / "02_rotations" / "02_rotations.ipynb").is_file(), reason="no chapter 02")
 def test_so3_exp_in_the_sandbox(tmp_path):
     """Chapter 02's so3_exp through cv2.Rodrigues saved at import time, scipy through a computed
-    import, an honest answer with getattr/importlib: graded by the real grader."""
+    import, an honest answer with getattr/importlib and a camgeo helper that uses scipy's
+    Rotation itself: graded by the real grader."""
     ch, course = _real_02(tmp_path)
     sol = nbformat.read(str(course / "solutions" / ch / ("%s.ipynb" % ch)), as_version=4)
     rel = nbformat.read(str(course / "notebooks" / ch / ("%s.ipynb" % ch)), as_version=4)
@@ -89,8 +90,10 @@ def test_so3_exp_in_the_sandbox(tmp_path):
         "computed_scipy": "import importlib\n"
                           "def so3_exp(w):\n    m = importlib.import_module('scipy.spatial.' + 'transform')\n"
                           "    return m.Rotation.from_rotvec(np.asarray(w, float)).as_matrix()\n",
-        "honest": "import importlib\n"
+        # the course's shared camgeo uses scipy's Rotation internally: allowed (library code)
+        "honest": "import importlib\nfrom camgeo.scenes import random_rotation\n"
                   "def so3_exp(w):\n    w = np.asarray(w, float)\n    th = getattr(np.linalg, 'norm')(w)\n"
+                  "    assert abs(np.linalg.det(random_rotation(np.random.default_rng(0))) - 1) < 1e-9\n"
                   "    if th < 1e-12:\n        return importlib.import_module('numpy').eye(3) + hat(w)\n"
                   "    K = hat(w / th)\n    return np.eye(3) + np.sin(th) * K + (1 - np.cos(th)) * (K @ K)\n",
     }
