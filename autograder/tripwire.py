@@ -26,11 +26,18 @@ as it does :mod:`autograder.wire`.  For the duration of one trusted check,
    class); one found fires.
 
 A library may use a forbidden function internally on the student's behalf (NumPy's
-``matrix_power`` calls ``inv``): a call is *internal*, and allowed, when the calling frame
-is code of an installed module (a file under the interpreter's prefix, run in that
+``matrix_power`` calls ``inv``, the course's ``camgeo.scenes`` uses scipy's ``Rotation``): a
+call is *internal*, and allowed, when the calling frame is code of an installed module (a
+file under the interpreter's prefix or in a folder the kernel cannot write, run in that
 module's own namespace) whose code names the forbidden object, as ``inv(a)`` or
-``cv2.Rodrigues(r)`` do; a library trampoline handed the function as an argument
+``cv2.Rodrigues(r)`` do, or when it comes from within a forbidden module whose entry was
+judged already; a library trampoline handed the function as an argument
 (``np.apply_along_axis(np.cross, ...)``, ``map``) does not name it, so it fires.
+
+Limits: code the student compiles under a library's file name and runs in that library
+module's own namespace passes for library code; an allowed function that computes the
+same thing (``np.linalg.matrix_power(A, -1)`` for ``inv``) is not a forbidden call (forbid
+it too if it matters); interpreter state changed through ``ctypes`` is out of reach.
 
 Everything is restored when the check ends.  What a tripwire fired is recorded even if
 the student's code catches the exception: an attempt is a use.
