@@ -36,6 +36,8 @@ PY = sys.executable
 FAST = ["--seed", "chain-seed", "--cell-timeout", "20", "--check-timeout", "20", "--notebook-timeout", "120",
         "--memory-mb", "2048", "--quiet", "--no-feedback"]
 needs_sandbox = pytest.mark.skipif(not sandbox.available()[0], reason="bubblewrap unavailable: %s" % sandbox.available()[1])
+# mutants divide by zero on purpose
+pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
 
 W_TOH = "def to_homogeneous(X):\n    X = np.asarray(X, float)\n    return np.hstack([X, np.zeros((X.shape[0], 1))])\n"
 W_TP = "def transform_points(T, X):\n    return from_homogeneous(to_homogeneous(X) @ np.asarray(T, float))\n"
