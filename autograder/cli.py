@@ -87,6 +87,14 @@ def build_parser():
                    help="grade on an existing Dask cluster at this address (tcp://HOST:PORT)")
     g.add_argument("--cluster", choices=("local",), default=None,
                    help="grade on a local Dask cluster of --jobs workers")
+    g.add_argument("--dependency-credit", default="full",
+                   help="credit of an exercise that fails on its own but passes with the reference of the earlier "
+                        "exercise functions it calls: full, partial (half), none, or a fraction (default full)")
+    g.add_argument("--similarity-threshold", type=float, default=0.5,
+                   help="report pairs of submissions (and submissions and the reference) whose answer cells are "
+                        "at least this similar, 0..1 (default 0.5; 0 turns the similarity report off)")
+    g.add_argument("--no-proxies", action="store_true",
+                   help="judge every exercise only as submitted (no reference proxies for earlier exercises)")
     e = sub.add_parser("export", help="after manual grading: refresh feedback and the LMS grade files in RESULTS")
     e.add_argument("--out", required=True, help="the RESULTS folder of a grading run")
     e.add_argument("--course-dir", default=None)
@@ -318,6 +326,11 @@ def grade(args) -> int:
         print("autograder: %s" % exc, file=sys.stderr)
         return 2
 
+    try:
+        job._policy({"dependency_credit": args.dependency_credit})
+    except ValueError:
+        print("autograder: --dependency-credit must be full, partial, none or a number in [0, 1]", file=sys.stderr)
+        return 2
     limits = sandbox.Limits()
     for attr, val in (("cell_timeout", args.cell_timeout), ("notebook_timeout", args.notebook_timeout),
                       ("check_timeout", args.check_timeout), ("cpu_seconds", args.cpu_seconds)):
@@ -386,7 +399,8 @@ def grade(args) -> int:
         specs.append({"student": it.student, "chapter": it.chapter, "notebook": str(it.path), "sha256": sha,
                       "seed": "%s:%s" % (seed, sha), "solutions_dir": str(sdir), "release_dir": str(rdir),
                       "limits": limits.as_dict(), "binds": binds, "kernel_env": kenv,
-                      "autograded_dir": str(autograded), "sandboxed": not unsafe})
+                      "autograded_dir": str(autograded), "sandboxed": not unsafe,
+                      "dependency_credit": args.dependency_credit, "proxies": not args.no_proxies})
     reused = len(results)
 
     def done(res):
@@ -483,10 +497,14 @@ def grade(args) -> int:
             "limits": "CPU %ds, memory %d MB, %d processes, files %d MB, %gs per cell, %gs per notebook" % (
                 limits.cpu_seconds, limits.memory_bytes >> 20, limits.nproc, limits.fsize_bytes >> 20,
                 limits.cell_timeout, limits.notebook_timeout)}
-    report.write_all(out, all_results, problems, meta)
+    sim = None
+    if args.similarity_threshold > 0:
+        from . import similarity
+        sim = similarity.class_similarity(found, sdir, rdir, args.similarity_threshold)
+        meta["similarity_threshold"] = args.similarity_threshold
+    report.write_all(out, all_results, problems, meta, similarity=sim)
     if layout in ("canvas", "moodle") or roster is not None:
         lms.write(out, all_results, lms.gradebook_scores(db_url, cid, chapters), chapters, roster)
-    n_graded = sum(r["status"] == "graded" for r in results.values())
     n_bad = sum(r["status"] != "graded" for r in results.values())
     print("autograder: %d submissions (%d graded now, %d from the previous run), %d could not be graded, "
           "%d refused; see %s" % (len(all_results), len(specs), reused, n_bad, len(refused), out / "report.html"),
