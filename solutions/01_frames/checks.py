@@ -8,7 +8,7 @@ import dataclasses
 
 import numpy as np
 
-from autograder.checks import Check, Contract, allclose, custom, up_to_sign
+from autograder.checks import Check, Contract, allclose, custom, equal, symbolic, up_to_sign
 from camgeo.scenes import random_rotation
 
 ACCURATE = allclose(rtol=1e-9, atol=1e-12)
@@ -464,3 +464,22 @@ CHECKS = [
 
 CHECKS = [dataclasses.replace(c, contracts=CONTRACTS[c.function], compare=_COMPARE.get(c.function, c.compare))
           for c in CHECKS]
+
+
+# ----------------------------------------------------------------- derivations and quick checks
+def _no_arguments(rng):
+    """Derivations and quick checks take no input: one call, the same in every run."""
+    return [()]
+
+
+# A derivation's answer is a sympy object, judged symbolically (autograder.symbolic); the symbols are
+# the ones the exercise names, with the assumptions it states.
+CHECKS += [
+    Check("test_derive_meet_point", "derive_meet_point", _no_arguments,
+          symbolic(("a1", "b1", "c1", "a2", "b2", "c2"))),
+    Check("test_derive_similarity_inverse", "derive_similarity_inverse", _no_arguments,
+          symbolic(("s", "theta", "t_x", "t_y"), assumptions={"s": {"positive": True}})),
+]
+# Quick checks: a predicted letter, compared exactly.
+CHECKS += [Check("test_%s" % name, name, _no_arguments, equal())
+           for name in ("quick_point_at_infinity", "quick_direction_translation", "quick_rotate_rows")]

@@ -16,7 +16,7 @@ import math
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from autograder.checks import Check, Contract, allclose, custom, equal, same_rotation, short
+from autograder.checks import Check, Contract, allclose, custom, equal, same_rotation, short, symbolic
 
 # Library calls that would answer an exercise of this chapter.
 NO_ROTATION_LIBRARY = ("scipy.spatial.transform",)
@@ -571,3 +571,19 @@ CHECKS = [
 ]
 
 CHECKS = [dataclasses.replace(c, contracts=CONTRACTS[c.function]) for c in CHECKS]
+
+
+# ----------------------------------------------------------------- derivations and quick checks
+def _no_arguments(rng):
+    """Derivations and quick checks take no input: one call, the same in every run."""
+    return [()]
+
+
+# A derivation's answer is a sympy object, judged symbolically (autograder.symbolic) in the one
+# symbol each exercise names; a quick check's answer is a predicted letter, compared exactly.
+CHECKS += [
+    Check("test_derive_gimbal_lock_matrix", "derive_gimbal_lock_matrix", _no_arguments, symbolic(("phi",))),
+    Check("test_derive_rotation_derivative", "derive_rotation_derivative", _no_arguments, symbolic(("theta",))),
+]
+CHECKS += [Check("test_%s" % name, name, _no_arguments, equal())
+           for name in ("quick_gimbal_pair", "quick_rvec_degrees", "quick_scipy_quaternion")]

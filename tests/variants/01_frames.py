@@ -326,4 +326,37 @@ def fit_conic(x):
         raise ValueError("the conic is not unique")
     return Vt[5]
 '''),
+    ("derive_meet_point: sp.solve on the two line equations instead of the cross product", '''
+def derive_meet_point():
+    a1, b1, c1, a2, b2, c2 = sp.symbols("a1 b1 c1 a2 b2 c2", real=True)
+    x, y = sp.symbols("x y", real=True)
+    sol = sp.solve([a1 * x + b1 * y + c1, a2 * x + b2 * y + c2], [x, y], dict=True)[0]
+    return sp.Matrix([sol[x], sol[y]])
+'''),
+    ("derive_similarity_inverse: sympy's inverse of the full 3x3 matrix, simplified", '''
+def derive_similarity_inverse():
+    s = sp.Symbol("s", positive=True)
+    theta = sp.Symbol("theta", real=True)
+    t_x, t_y = sp.symbols("t_x t_y", real=True)
+    S = sp.Matrix([[s * sp.cos(theta), -s * sp.sin(theta), t_x],
+                   [s * sp.sin(theta), s * sp.cos(theta), t_y], [0, 0, 1]])
+    return sp.simplify(S.inv())
+'''),
+    ("quick_point_at_infinity: the letter of the vector whose last entry is 0", '''
+def quick_point_at_infinity():
+    options = {"a": (2, 4, 2), "b": (2, 4, 0), "c": (0, 0, 0)}
+    return [k for k, v in options.items() if v[-1] == 0 and any(v)][0]
+'''),
+    ("quick_direction_translation: computed with a translation matrix", '''
+def quick_direction_translation():
+    T = np.eye(4)
+    T[:3, 3] = (5.0, 0.0, 0.0)
+    options = {"a": (6, 2, 3, 0), "b": (1, 2, 3, 0), "c": (6, 2, 3, 1)}
+    got = T @ np.array([1.0, 2.0, 3.0, 0.0])
+    return [k for k, v in options.items() if np.allclose(v, got)][0]
+'''),
+    ("quick_rotate_rows: the plain answer", '''
+def quick_rotate_rows():
+    return "b"
+'''),
 ]

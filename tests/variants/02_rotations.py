@@ -372,4 +372,32 @@ def se3_exp(xi):
     T[:3, 3] = V @ rho
     return T
 '''),
+    ("derive_gimbal_lock_matrix: R does not depend on gamma, so evaluate at gamma = 0, alpha = phi", '''
+def derive_gimbal_lock_matrix():
+    phi = sp.Symbol("phi", real=True)
+    Rx = sp.Matrix([[1, 0, 0], [0, sp.cos(phi), -sp.sin(phi)], [0, sp.sin(phi), sp.cos(phi)]])
+    Ry = sp.Matrix([[sp.cos(sp.pi / 2), 0, sp.sin(sp.pi / 2)], [0, 1, 0], [-sp.sin(sp.pi / 2), 0, sp.cos(sp.pi / 2)]])
+    return Ry * Rx
+'''),
+    ("derive_rotation_derivative: dR/dtheta = [n]_x R, with R from Rodrigues' formula", '''
+def derive_rotation_derivative():
+    theta = sp.Symbol("theta", real=True)
+    n1, n2, n3 = sp.Rational(1, 3), sp.Rational(2, 3), sp.Rational(2, 3)
+    K = sp.Matrix([[0, -n3, n2], [n3, 0, -n1], [-n2, n1, 0]])
+    R = sp.eye(3) + sp.sin(theta) * K + (1 - sp.cos(theta)) * K**2
+    return K * R
+'''),
+    ("quick_gimbal_pair: the triple that keeps alpha - gamma", '''
+def quick_gimbal_pair():
+    options = {"a": (0.9, 0.4), "b": (0.5, 1.0), "c": (0.3, 1.0)}
+    return [k for k, (a, g) in options.items() if abs((a - g) - (0.4 - 0.9)) < 1e-12][0]
+'''),
+    ("quick_rvec_degrees: the plain answer", '''
+def quick_rvec_degrees():
+    return "b"
+'''),
+    ("quick_scipy_quaternion: the plain answer", '''
+def quick_scipy_quaternion():
+    return "b"
+'''),
 ]
