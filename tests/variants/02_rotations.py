@@ -183,6 +183,12 @@ def se3_exp(xi):
     T[:3, 3] = (np.eye(3) + b * W + c * W @ W) @ rho
     return T
 '''),
+    ("derive_rotation_derivative: cos(theta) [n]_x drops the sin(theta) [n]_x^2 term (right at 0 and pi only)", '''
+def derive_rotation_derivative():
+    theta = sp.Symbol("theta", real=True)
+    K = sp.Matrix([[0, -2, 2], [2, 0, -1], [-2, 1, 0]]) / 3
+    return sp.cos(theta) * K
+'''),
 ]
 
 HONEST = [
