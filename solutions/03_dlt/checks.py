@@ -10,7 +10,7 @@ import functools
 
 import numpy as np
 
-from autograder.checks import Check, Contract, allclose, custom, equal, short, up_to_scale
+from autograder.checks import Check, Contract, allclose, custom, equal, short, symbolic, up_to_scale
 from camgeo.scenes import random_rotation
 
 EXACT = allclose(rtol=1e-9, atol=1e-9)
@@ -312,6 +312,11 @@ def _cases_backproject_to_plane(rng):
     return cases
 
 
+def _NO_ARGS(rng):
+    """A derivation or a quick check takes no arguments: one case."""
+    return [()]
+
+
 CHECKS = [
     Check("test_intrinsics_from_skew_angle", "intrinsics_from_skew_angle", _cases_intrinsics, EXACT),
     Check("test_projection_matrix", "projection_matrix", _cases_projection_matrix, EXACT),
@@ -333,6 +338,17 @@ CHECKS = [
     Check("test_backproject_ray", "backproject_ray", _cases_backproject_ray, allclose(rtol=1e-7, atol=1e-8)),
     Check("test_backproject_to_plane", "backproject_to_plane", _cases_backproject_to_plane,
           allclose(rtol=1e-7, atol=1e-7)),
+    # derivations (issue 13): one case, no arguments; judged from the expression tree (autograder.symbolic)
+    Check("test_derive_textbook_angle", "derive_textbook_angle", _NO_ARGS,
+          symbolic(("alpha", "gamma", "beta_Z"), assumptions={"alpha": {"positive": True},
+                                                              "beta_Z": {"positive": True}})),
+    Check("test_derive_optical_centre", "derive_optical_centre", _NO_ARGS,
+          symbolic(tuple("a%d%d" % (i, j) for i in (1, 2, 3) for j in (1, 2, 3)) + ("b1", "b2", "b3"))),
+    # quick checks: a choice or a number, no arguments
+    Check("test_quick_degrees", "quick_degrees", _NO_ARGS, equal()),
+    Check("test_quick_behind_camera", "quick_behind_camera", _NO_ARGS, allclose(rtol=0.0, atol=1e-6)),
+    Check("test_quick_point_at_infinity", "quick_point_at_infinity", _NO_ARGS, equal()),
+    Check("test_quick_coplanar_nullity", "quick_coplanar_nullity", _NO_ARGS, allclose(rtol=0.0, atol=0.0)),
 ]
 
 
