@@ -10,7 +10,7 @@ coplanar points, inseparable k1/k2, empty image) the student's function must rai
 """
 import numpy as np
 
-from autograder.checks import Check, Contract, allclose, custom, short, up_to_sign
+from autograder.checks import Check, Contract, allclose, custom, equal, short, symbolic, up_to_sign
 
 FORBID_CV = ("cv2.projectPoints", "cv2.undistortPoints", "cv2.initUndistortRectifyMap",
              "cv2.undistort", "cv2.undistortImagePoints", "cv2.calibrateCamera")
@@ -284,6 +284,11 @@ def _zhang_compare(expected, got, args):
     return False, msg + " (and its residual %.3g exceeds the least-squares one %.3g)" % (r_g, r_e)
 
 
+def _NO_ARGS(rng):
+    """A derivation or a quick check takes no arguments: one case."""
+    return [()]
+
+
 CHECKS = [
     Check(grade_id="test_distort_normalized", function="distort_normalized", cases=_cases_distort,
           compare=allclose(rtol=1e-10, atol=1e-12), forbid=FORBID_CV),
@@ -305,6 +310,15 @@ CHECKS = [
           compare=custom(_zhang_compare), forbid=("cv2.calibrateCamera",)),
     Check(grade_id="test_undistort_rectify_map", function="undistort_rectify_map", cases=_cases_map,
           compare=allclose(rtol=0, atol=1e-3), forbid=FORBID_CV),
+    # derivations (issue 13): one case, no arguments; judged from the expression tree (autograder.symbolic)
+    Check(grade_id="test_derive_coefficient_jacobian", function="derive_coefficient_jacobian", cases=_NO_ARGS,
+          compare=symbolic(("x", "y", "k1", "k2", "p1", "p2"))),
+    Check(grade_id="test_derive_inverse_series", function="derive_inverse_series", cases=_NO_ARGS,
+          compare=symbolic(("r_d", "k1", "k2"), assumptions={"r_d": {"positive": True}})),
+    # quick checks: a choice, no arguments
+    Check(grade_id="test_quick_barrel_direction", function="quick_barrel_direction", cases=_NO_ARGS, compare=equal()),
+    Check(grade_id="test_quick_preimage", function="quick_preimage", cases=_NO_ARGS, compare=equal()),
+    Check(grade_id="test_quick_opencv_behind", function="quick_opencv_behind", cases=_NO_ARGS, compare=equal()),
 ]
 
 
