@@ -435,4 +435,37 @@ def backproject_to_plane(P, uv, plane):
         out.append(C - (n @ C + d0) / (n @ d) * d)
     return np.array(out).reshape(-1, 3)
 '''),
+    ("derive_textbook_angle: theta = pi/2 + atan(gamma/alpha), beta from the second row unsimplified", '''
+def derive_textbook_angle():
+    a, g, bz = sp.Symbol("alpha", positive=True), sp.Symbol("gamma", real=True), sp.Symbol("beta_Z", positive=True)
+    theta = sp.pi / 2 + sp.atan(g / a)          # cot(pi/2 + u) = -tan(u) = -gamma / alpha, and it stays in (0, pi)
+    return sp.Matrix([theta, bz * sp.sin(theta)])
+'''),
+    ("derive_optical_centre: LU solve of A C = -b", '''
+def derive_optical_centre():
+    A = sp.Matrix(3, 3, sp.symbols("a11:14 a21:24 a31:34", real=True))
+    b = sp.Matrix(sp.symbols("b1:4", real=True))
+    return A.LUsolve(-b)
+'''),
+    ("quick_degrees: decided by calling the chapter's own function", '''
+def quick_degrees():
+    try:
+        intrinsics_from_skew_angle(800.0, 780.0, 90.0, 320.0, 240.0)
+    except ValueError:
+        return "c"
+    return "a"
+'''),
+    ("quick_behind_camera: computed from the camera", '''
+def quick_behind_camera():
+    x = np.array([[500.0, 0.0, 320.0], [0.0, 500.0, 240.0], [0.0, 0.0, 1.0]]) @ np.array([0.5, 0.0, -1.0])
+    return float(x[0] / x[2])
+'''),
+    ("quick_point_at_infinity: the letter written out", '''
+def quick_point_at_infinity():
+    return "abcd"[1]
+'''),
+    ("quick_coplanar_nullity: one camera plus one plane vector per row", '''
+def quick_coplanar_nullity():
+    return 1 + 3
+'''),
 ]

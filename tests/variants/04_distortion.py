@@ -374,4 +374,35 @@ def undistort_rectify_map(K, dist, image_size, K_new=None):
     my = K[1, 1] * src[:, 1] + K[1, 2]
     return mx.reshape(height, width).astype(np.float32), my.reshape(height, width).astype(np.float32)
 '''),
+    ("derive_coefficient_jacobian: each entry differentiated by hand from the radial and tangential parts", '''
+def derive_coefficient_jacobian():
+    x, y, k1, k2, p1, p2 = sp.symbols("x y k1 k2 p1 p2", real=True)
+    r2 = x * x + y * y
+    radial = [x * r2, x * r2 * r2], [y * r2, y * r2 * r2]
+    return sp.Matrix([[radial[0][0], radial[0][1], 2 * x * y, r2 + 2 * x * x],
+                      [radial[1][0], radial[1][1], r2 + 2 * y * y, 2 * x * y]])
+'''),
+    ("derive_inverse_series: three truncated fixed-point iterations r <- r_d / L(r^2)", '''
+def derive_inverse_series():
+    r_d = sp.Symbol("r_d", positive=True)
+    k1, k2 = sp.symbols("k1 k2", real=True)
+    r = r_d
+    for _ in range(3):
+        r = sp.series(r_d / (1 + k1 * r**2 + k2 * r**4), r_d, 0, 7).removeO()
+    return sp.expand(r)
+'''),
+    ("quick_barrel_direction: decided from the model", '''
+def quick_barrel_direction():
+    xy = np.array([0.6, 0.45])
+    return "a" if np.hypot(*(xy * (1 - 0.2 * (xy @ xy)))) < np.hypot(*xy) else "b"
+'''),
+    ("quick_preimage: the largest reachable distorted radius", '''
+def quick_preimage():
+    r_star = 1.0 / np.sqrt(0.9)
+    return "c" if 0.8 > r_star * (1 - 0.3 * r_star**2) else "b"
+'''),
+    ("quick_opencv_behind: the letter", '''
+def quick_opencv_behind():
+    return "b"
+'''),
 ]
