@@ -207,6 +207,12 @@ def backproject_to_plane(P, uv, plane):
         raise ValueError("degenerate")
     return C + (num / den)[:, None] * D
 '''),
+    ("derive_textbook_angle: theta interpolated in gamma / alpha (right at gamma = 0 and gamma = alpha only)", '''
+def derive_textbook_angle():
+    a, g, bz = sp.Symbol("alpha", positive=True), sp.Symbol("gamma", real=True), sp.Symbol("beta_Z", positive=True)
+    theta = sp.pi / 2 + sp.pi / 4 * g / a
+    return sp.Matrix([theta, bz * a / sp.sqrt(a**2 + g**2)])
+'''),
 ]
 
 HONEST = [

@@ -176,6 +176,12 @@ def undistort_rectify_map(K, dist, image_size, K_new=None):
     src = distort_normalized(xy, dist) @ K[:2, :2].T + K[:2, 2]
     return src[:, 0].reshape(h, w).astype(np.float32), src[:, 1].reshape(h, w).astype(np.float32)
 '''),
+    ("derive_inverse_series: the r_d^5 coefficient linearised in k1 (right at k1 = -0.2 only)", '''
+def derive_inverse_series():
+    r_d = sp.Symbol("r_d", positive=True)
+    k1, k2 = sp.symbols("k1 k2", real=True)
+    return r_d - k1 * r_d**3 + (-sp.Rational(3, 5) * k1 - k2) * r_d**5
+'''),
 ]
 
 HONEST = [
