@@ -15,7 +15,7 @@ the names it uses; see CONTRIBUTING.md).
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from autograder.checks import Check, Contract, allclose, custom, same_rotation, short
+from autograder.checks import Check, Contract, allclose, custom, same_rotation, short, up_to_scale
 
 NO_CALIBRATION = ("cv2.calibrateCamera", "cv2.findHomography", "cv2.getPerspectiveTransform",
                   "cv2.initCameraMatrix2D", "cv2.solvePnP", "cv2.projectPoints", "cv2.Rodrigues",
@@ -249,7 +249,7 @@ _CONTRACTS_HARTLEY = [
     Contract("returns (normalised points (N, 2), T (3, 3)): centroid 0, MEAN distance sqrt(2)",
              (np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0], [9.0, 1.0]]),)),
     Contract("N >= 1, and a single point coincides with itself: ValueError", (np.array([[1.0, 2.0]]),)),
-    Contract("ValueError if the input is not (N, 2): three columns", (np.ones((4, 3)),)),
+    Contract("ValueError if the input is not (N, 2): three columns", (np.arange(12.0).reshape(4, 3) ** 1.5,)),
     Contract("ValueError if the input is not (N, 2) with N >= 1: no points", (np.zeros((0, 2)),)),
     Contract("points coincide when the mean distance <= 1e-12 * (1 + |c|): just inside, far from the origin (|c| = 1e3)",
              (_pair([1e3, 0.0], 0.5e-12 * (1 + 1e3)),)),
@@ -266,10 +266,13 @@ _CONTRACTS_HARTLEY = [
 def _compare_hartley(expected, got, args):
     if not isinstance(got, (tuple, list)) or len(got) != 2:
         return False, "return the pair (normalised points (N, 2), T (3, 3)), got %s" % short(got)
-    ok, msg = allclose(rtol=1e-9, atol=1e-12)(expected[1], got[1])
+    p = np.asarray(args[0], float)
+    # the scale is known to about eps (1 + |c|) / d (the centroid's rounding over the mean distance d)
+    c = p.mean(axis=0)
+    d = np.linalg.norm(p - c, axis=1).mean()
+    ok, msg = allclose(rtol=1e-9 + 1e-14 * (1 + np.linalg.norm(c)) / d, atol=1e-12)(expected[1], got[1])
     if not ok:
         return False, "T: " + msg
-    p = np.asarray(args[0], float)
     # the normalised points to the rounding error of applying T to the input (s |p| eps)
     tol = 1e-9 + 4e-16 * float(np.max(np.abs(expected[1]))) * (1.0 + float(np.max(np.abs(p))))
     ok, msg = allclose(rtol=0, atol=tol)(expected[0], got[0])
@@ -347,6 +350,16 @@ _CONTRACTS_REFINE_H = [
     Contract("ValueError for N < 4", _refine_h_case(3)),
     Contract("ValueError for mismatched shapes", (_refine_h_case()[0], _grid()[:10], _grid()[:9] * 30)),
 ]
+
+
+def _compare_refine_h(expected, got, args):
+    g = np.asarray(got, dtype=float) if isinstance(got, (np.ndarray, list, tuple)) else None
+    if g is None or g.shape != (3, 3) or not np.all(np.isfinite(g)):
+        return False, "expected a finite (3, 3) array, got %s" % short(got)
+    if abs(g[2, 2] - 1) > 1e-12:
+        return False, "return H with H[2, 2] = 1, got H[2, 2] = %.12g" % g[2, 2]
+    # different correct Jacobians stop LM at slightly different points of a flat valley
+    return up_to_scale(atol=1e-7)(expected, g)
 
 
 def _cases_v(rng):
@@ -449,6 +462,14 @@ _CONTRACTS_KNOWN_PP = [
 ]
 
 
+def _compare_known_pp(expected, got, args):
+    # the null vector of two nearly parallel rows is accurate to about eps / sine
+    G = np.array([[1.0, 0.0, -args[1]], [0.0, 1.0, -args[2]], [0.0, 0.0, 1.0]]) @ np.asarray(args[0], float)
+    r1, r2 = G[:, 0] * G[:, 1], G[:, 0]**2 - G[:, 1]**2
+    sine = np.linalg.norm(np.cross(r1, r2)) / max(np.linalg.norm(r1) * np.linalg.norm(r2), 1e-300)
+    return allclose(rtol=1e-7 + 1e-13 / max(sine, 1e-300), atol=1e-7)(expected, got)
+
+
 def _cases_nearest(rng):
     R = Rotation.random(3, random_state=int(rng.integers(2**31))).as_matrix()
     # the reflection case has distinct singular values (for -R the nearest rotation is not unique)
@@ -537,8 +558,8 @@ def _cases_radial(rng):
 
 def _radial_behind():
     A, Rts, M, obs = _circle_views(0.1)
-    Rts = Rts.copy()
-    Rts[0, 2, 3] = 0.0                                                  # the board through the camera centre
+    # turned by 1.3 rad about y, 2 units away: the points with X > 2 / sin(1.3) are behind the camera
+    Rts = np.array([np.column_stack([_rot([0.0, 1.0, 0.0], 1.3), [0.0, 0.0, 2.0]])])
     return A, Rts, M, obs
 
 
@@ -803,14 +824,14 @@ CHECKS = [
           contracts=_CONTRACTS_HARTLEY),
     Check("test_homography_dlt", "homography_dlt", _cases_dlt, custom(_compare_dlt), forbid=NO_CALIBRATION,
           contracts=_CONTRACTS_DLT),
-    Check("test_refine_homography", "refine_homography", _cases_refine_h, allclose(rtol=1e-7, atol=1e-9), forbid=NO_CALIBRATION,
+    Check("test_refine_homography", "refine_homography", _cases_refine_h, custom(_compare_refine_h), forbid=NO_CALIBRATION,
           contracts=_CONTRACTS_REFINE_H),
     Check("test_zhang_v", "zhang_v", _cases_v, allclose(rtol=1e-10, atol=1e-9), contracts=_CONTRACTS_V),
     Check("test_solve_b", "solve_b", _cases_solve_b, custom(_compare_b), forbid=NO_CALIBRATION, contracts=_CONTRACTS_SOLVE_B),
     Check("test_intrinsics_from_b", "intrinsics_from_b", _cases_intrinsics_b, allclose(rtol=1e-8, atol=1e-8),
           forbid=NO_CALIBRATION, contracts=_CONTRACTS_INTRINSICS_B),
     Check("test_intrinsics_known_principal_point", "intrinsics_known_principal_point", _cases_known_pp,
-          allclose(rtol=1e-7, atol=1e-7), forbid=NO_CALIBRATION, contracts=_CONTRACTS_KNOWN_PP),
+          custom(_compare_known_pp), forbid=NO_CALIBRATION, contracts=_CONTRACTS_KNOWN_PP),
     Check("test_nearest_rotation", "nearest_rotation", _cases_nearest, same_rotation(atol=1e-9), contracts=_CONTRACTS_NEAREST),
     Check("test_extrinsics_from_homography", "extrinsics_from_homography", _cases_extrinsics,
           allclose(rtol=1e-8, atol=1e-9), forbid=NO_CALIBRATION, contracts=_CONTRACTS_EXTRINSICS),
