@@ -566,6 +566,8 @@ def _radial_behind():
 _CONTRACTS_RADIAL = [
     Contract("ValueError if len(Rts) != len(observed)", (lambda c: (c[0], np.concatenate([c[1], c[1]]), c[2], c[3]))(_circle_views(0.1))),
     Contract("ValueError if a point has depth Z_c <= 0 in a view", _radial_behind()),
+    Contract("ValueError if a point has depth Z_c <= 0 in a view: exactly 0 (the board through the camera centre)",
+             (lambda c: (c[0], np.array([np.column_stack([np.eye(3), np.zeros(3)])]), c[2], c[3]))(_circle_views(0.1))),
     Contract("k1, k2 inseparable when s2 <= 1e-10 * s1: just inside (5e-11)", _circle_at_ratio(5e-11)),
     Contract("k1, k2 inseparable when s2 <= 1e-10 * s1: just outside (2e-10)", _circle_at_ratio(2e-10)),
     Contract("k1, k2 inseparable when s2 <= 1e-10 * s1: just inside, radii scaled by 1e-1", _circle_at_ratio(5e-11, radius=0.3)),
