@@ -290,7 +290,7 @@ def test_linear_k():
     problems = _agree(copies, cases, _close(1e-9), "linear k")
     problems += _doc_problems([("04_distortion", "zhang_linear_k"), ("07_zhang", "radial_distortion_linear")],
                               [("ValueError for points behind a camera", r"behind"),
-                               ("the inseparability ratio", r"separat")])
+                               ("the inseparability ratio s2 <= 1e-10 s1", r"1e-10")])
     _report(problems)
 
 
