@@ -8,13 +8,14 @@ RESULTS ?= results
 JOBS ?= 2
 PYTEST_ARGS ?= -n 2
 
-.PHONY: help venv lab test release grade clean-outputs sandbox-tools bench clean
+.PHONY: help venv lab test release grade clean-outputs sandbox-tools browser-tools book bench clean
 
 help:
 	@echo "make lab       create .venv and open JupyterLab on the student notebooks"
 	@echo "make test      create .venv and run the whole test suite"
 	@echo "make release   regenerate notebooks/ from solutions/ (CHAPTERS=01_frames for one)"
 	@echo "make grade     grade SUBMISSIONS=dir into RESULTS=dir with JOBS=n (instructors)"
+	@echo "make book      build the course as a static HTML book in build/book/html (BOOK_REPO_URL=...)"
 	@echo "make bench     time the autograder and the Zhang calibration (benchmarks/)"
 
 $(BIN)/.installed: environment.txt pyproject.toml
@@ -39,7 +40,14 @@ sandbox-tools:
 	    apt-get update -qq && apt-get install -y -qq bubblewrap >/dev/null; \
 	  else echo "bubblewrap is missing: the sandboxed grading tests will be skipped"; fi; }
 
-test: venv sandbox-tools
+# The browser tests drive Debian's chromium (Playwright's own browser download is not used).
+browser-tools:
+	@command -v chromium >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    apt-get update -qq && apt-get install -y -qq chromium >/dev/null; \
+	  else echo "chromium is missing: the browser tests will be skipped (apt-get install chromium)"; fi; }
+
+test: venv sandbox-tools browser-tools
 	MPLBACKEND=Agg $(BIN)/python -m pytest $(PYTEST_ARGS)
 
 release: venv
@@ -49,6 +57,11 @@ release: venv
 
 clean-outputs: venv
 	$(BIN)/jupyter nbconvert --clear-output --inplace solutions/*/*.ipynb
+
+# The executed solution notebooks as a static site; unchanged chapters come from build/book/cache.
+# BOOK_REPO_URL (and BOOK_REPO_BRANCH) set where the pages link to; default: git's origin.
+book: venv
+	$(BIN)/python book/build.py --out build/book --jobs $(JOBS)
 
 grade: venv sandbox-tools
 	$(BIN)/python -m autograder grade $(SUBMISSIONS) --out $(RESULTS) --jobs $(JOBS)
