@@ -105,6 +105,11 @@ def student_stub(source: str) -> str:
     return "\n".join(out).rstrip()
 
 
+def cell_id(kind: str, name: str) -> str:
+    """A fixed id for a cell the book adds (nbformat's are random: every build would differ)."""
+    return re.sub(r"[^A-Za-z0-9_-]", "-", f"book-{kind}-{name}")[:64]
+
+
 def nbgrader(cell) -> dict:
     return cell.get("metadata", {}).get("nbgrader", {})
 
@@ -132,7 +137,8 @@ def reader_notebook(chapter: str) -> nbformat.NotebookNode:
             cells.append(nbformat.v4.new_markdown_cell(
                 "```{admonition} Your task (as in the student notebook)\n:class: exercise-task\n\n"
                 "````python\n" + stub.rstrip() + "\n````\n```",
-                metadata={"book": {"role": "task"}}))
+                metadata={"book": {"role": "task"}},
+                id=cell_id("task", meta.get("grade_id") or str(len(cells)))))
             cell.source = drop_marker_lines(cell.source)
             cell.metadata.setdefault("tags", [])
             if "hide-input" not in cell.metadata["tags"]:
@@ -185,8 +191,9 @@ def execute_one(chapter: str, nb_json: str, out_path: str, timeout: int) -> floa
 
     os.environ.update(BOOK_ENV)
     nb = nbformat.reads(nb_json, as_version=4)
+    folder = REPO / "solutions" / chapter
     client = NotebookClient(nb, timeout=timeout, kernel_name="python3", allow_errors=False,
-                            resources={"metadata": {"path": str(REPO / "solutions" / chapter)}})
+                            resources={"metadata": {"path": str(folder if folder.is_dir() else REPO)}})
     start = time.perf_counter()
     client.execute()
     tmp = Path(out_path + ".tmp")
@@ -312,7 +319,8 @@ def build_pages(executed: dict, src: Path, url: str, branch: str) -> None:
         nb = nbformat.read(path, as_version=4)
         title, blurb = title_and_blurb(nb)
         first = next(i for i, c in enumerate(nb.cells) if c.cell_type == "markdown")
-        nb.cells.insert(first + 1, nbformat.v4.new_markdown_cell(page_links(chapter, url, branch)))
+        nb.cells.insert(first + 1, nbformat.v4.new_markdown_cell(page_links(chapter, url, branch),
+                                                                id=cell_id("links", chapter)))
         drop_widget_views(nb)
         write_if_changed(src / "chapters" / f"{chapter}.ipynb", nbformat.writes(nb))
         png = cover_figure(nb)
@@ -356,7 +364,22 @@ def copy_mathjax(static: Path) -> None:
         "*svg*", "node-main.js", "mml-*.js", "sre"), dirs_exist_ok=True)
 
 
+def inputs_stamp(src: Path, url: str, branch: str) -> str:
+    """Hash of everything Sphinx renders from: when it matches the last good build, skip Sphinx."""
+    h = hashlib.sha256(f"{url}\0{branch}\0{sys.version}".encode())
+    for root in (src, BOOK):
+        for path in sorted(root.rglob("*")):
+            if path.is_file() and "__pycache__" not in path.parts:
+                h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes())
+    return h.hexdigest()
+
+
 def sphinx(src: Path, out: Path, url: str, branch: str) -> None:
+    stamp_file, stamp = out / "html" / ".book-inputs", inputs_stamp(src, url, branch)
+    if stamp_file.is_file() and stamp_file.read_text() == stamp:
+        print("  pages: unchanged since the last build")
+        return
+    stamp_file.unlink(missing_ok=True)
     env = dict(os.environ, BOOK_REPO_URL=url, BOOK_REPO_BRANCH=branch, BOOK_STATIC=str(out / "static"))
     cmd = [sys.executable, "-m", "sphinx", "-b", "html", "-c", str(BOOK), "-d", str(out / "doctrees"),
            "-W", "--keep-going", "-q", str(src), str(out / "html")]
@@ -365,6 +388,7 @@ def sphinx(src: Path, out: Path, url: str, branch: str) -> None:
         # Sphinx only re-reads changed pages and so would not repeat these warnings: forget them
         shutil.rmtree(out / "doctrees", ignore_errors=True)
         raise SystemExit(f"book: sphinx-build failed ({result.returncode})")
+    stamp_file.write_text(stamp)
 
 
 def main(argv=None) -> None:
