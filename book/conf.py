@@ -25,15 +25,17 @@ suppress_warnings = ["myst.header"]
 mathjax_path = "mathjax/tex-chtml-full.js"
 mathjax3_config = {
     "tex": {"inlineMath": [["\\(", "\\)"]], "displayMath": [["\\[", "\\]"]]},
-    "chtml": {"fontURL": "_static/mathjax/output/chtml/fonts/woff-v2"},
 }
 
 html_theme = "sphinx_book_theme"
 html_title = "Camera geometry and calibration"
 html_static_path = [p for p in (os.environ.get("BOOK_STATIC"), os.path.join(os.path.dirname(__file__), "_static")) if p]
 html_css_files = ["book.css"]
+html_js_files = ["book.js"]
 html_copy_source = False          # the sources hold nothing a reader needs (and must not leak)
 html_show_sourcelink = False
+# pydata-sphinx-theme logs an error on a page with no stored mode (a first visit): set one
+html_context = {"default_mode": "light"}
 html_theme_options = {
     "repository_url": os.environ.get("BOOK_REPO_URL", ""),
     "repository_branch": os.environ.get("BOOK_REPO_BRANCH", "main"),
