@@ -6,7 +6,7 @@ CHAPTERS ?= $(notdir $(wildcard solutions/[0-9][0-9]_*))
 SUBMISSIONS ?= submissions
 RESULTS ?= results
 JOBS ?= 2
-PYTEST_ARGS ?= -n 2
+PYTEST_ARGS ?= -n 2 --dist loadgroup
 
 .PHONY: help venv lab test release grade clean-outputs sandbox-tools browser-tools book bench clean
 

@@ -200,17 +200,26 @@ def lab(tmp_path_factory):
         log.close()
 
 
+PANEL = ".jp-NotebookPanel:not(.lm-mod-hidden)"
+
+
 def open_notebook(page, lab, path: str):
-    page.goto(f"{lab['base']}/lab/tree/{path}?token={lab['token']}")
-    page.locator(".jp-Notebook").first.wait_for(timeout=60000)
-    # the kernel is ready when the status reads Idle
-    page.wait_for_function("""() => [...document.querySelectorAll('.jp-Notebook-ExecutionIndicator, '
-        + '.jp-KernelStatus')].some(n => /idle/i.test(n.getAttribute('data-status') || n.textContent))
-        || document.querySelector('.jp-Toolbar-kernelStatus[title*="Idle"]')""", timeout=60000)
+    # ?reset: a fresh workspace, not the notebooks an earlier test left open
+    page.goto(f"{lab['base']}/lab/tree/{path}?reset&token={lab['token']}")
+    page.locator(f"{PANEL} .jp-Notebook .jp-Cell").first.wait_for(timeout=90000)
+    page.locator(f"{PANEL} .jp-Spinner").wait_for(state="hidden", timeout=90000)
+    # the kernel is ready when the status bar reads "| Idle" (a kernel chooser may ask first)
+    deadline = time.time() + 90
+    while not page.locator(".jp-StatusBar-Item", has_text=re.compile(r"\|\s*Idle")).count():
+        dialog = page.locator(".jp-Dialog")
+        if dialog.count() and "kernel" in dialog.inner_text().lower():
+            dialog.locator(".jp-mod-accept").click()
+        assert time.time() < deadline, "the notebook's kernel did not start"
+        time.sleep(0.3)
 
 
 def cells(page):
-    return page.locator(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-Notebook > .jp-Cell")
+    return page.locator(f"{PANEL} .jp-Notebook .jp-Cell")
 
 
 def wait_ran(page, index: int, timeout: float = 120):
@@ -225,9 +234,18 @@ def wait_ran(page, index: int, timeout: float = 120):
 
 def run_cell(page, index: int):
     cell = cells(page).nth(index)
-    cell.locator(".jp-InputPrompt").click()  # selects the cell in command mode
-    page.keyboard.press("Escape")
-    page.keyboard.press("Control+Enter")
+    prompt = cell.locator(".jp-InputPrompt")
+    before = prompt.inner_text()
+    for _ in range(3):  # a key press can land before the notebook has focus: press again
+        prompt.click()  # selects the cell in command mode
+        page.keyboard.press("Escape")
+        page.keyboard.press("Control+Enter")
+        try:
+            page.wait_for_function("([el, old]) => el.textContent.trim() !== old.trim()",
+                                   arg=[prompt.element_handle(), before], timeout=10000)
+            break
+        except playwright_api.TimeoutError:
+            continue
     wait_ran(page, index)
 
 
@@ -330,23 +348,41 @@ def test_lab_chapter_02_gimbal_lock_sliders_change_the_figure(page, lab):
     image.first.wait_for(timeout=30000)
     before = image.first.get_attribute("src")
     assert page.evaluate("(img) => img.naturalWidth > 0", image.first.element_handle())
+    readout = sliders.nth(1).locator(".widget-readout")
+    start_value = float(readout.inner_text())
     handle = sliders.nth(1).locator(".noUi-handle, .slider-handle, [role='slider']").first
     handle.focus()
     for _ in range(5):
         page.keyboard.press("ArrowRight")
-    deadline = time.time() + 30
-    while image.first.get_attribute("src") == before:
-        assert time.time() < deadline, "moving the beta slider did not change the figure"
-        time.sleep(0.3)
+    page.wait_for_function("(el) => Math.abs(parseFloat(el.textContent) - %r) > 0.04" % start_value,
+                           arg=readout.element_handle(), timeout=30000)
+    # the kernel redraws for each step: wait until the figure stops changing, then compare
+    deadline, last, stable_since = time.time() + 60, None, time.time()
+    while time.time() < deadline:
+        src = image.first.get_attribute("src") if image.count() else None
+        if src != last:
+            last, stable_since = src, time.time()
+        elif src and time.time() - stable_since > 2.0:
+            break
+        time.sleep(0.2)
+    assert last and last != before, "moving the beta slider did not change the figure"
+    assert page.evaluate("(img) => img.naturalWidth > 0", image.first.element_handle())
     ARTIFACTS.mkdir(parents=True, exist_ok=True)
     cells(page).nth(slider_cell).screenshot(path=str(ARTIFACTS / "lab-02_rotations-gimbal.png"))
 
 
+def failed_cells(report: str) -> list[str]:
+    """First source line of each cell a validation report says failed."""
+    lines = report.splitlines()
+    out = []
+    for i, line in enumerate(lines):
+        if line.strip() == "The following cell failed:":
+            out.append(next(l.strip() for l in lines[i + 1:] if l.strip())[:60])
+    return out
+
+
 def test_lab_nbgrader_extensions_load_and_validate_reports_as_the_cli(page, lab):
-    with urllib.request.urlopen(f"{lab['base']}/lab/api/extensions?token={lab['token']}") as r:
-        extensions = {e["name"]: e for e in json.load(r)}
-    assert "@jupyter/nbgrader" in extensions and extensions["@jupyter/nbgrader"]["enabled"]
-    chapter = "03_dlt"
+    chapter = "04_distortion"
     notebook = lab["root"] / "notebooks" / chapter / f"{chapter}.ipynb"
     cli = subprocess.run([str(REPO / ".venv" / "bin" / "nbgrader"), "validate", str(notebook)],
                          capture_output=True, text=True, cwd=lab["root"], timeout=300)
@@ -354,13 +390,24 @@ def test_lab_nbgrader_extensions_load_and_validate_reports_as_the_cli(page, lab)
                         cli.stdout)
     assert verdict, cli.stdout[-2000:] + cli.stderr[-2000:]
     open_notebook(page, lab, f"{chapter}/{chapter}.ipynb")
-    page.locator(".validate-button").first.click()
+    config = json.loads(page.locator("#jupyter-config-data").text_content())
+    federated = {e["name"] for e in config.get("federated_extensions", [])}
+    assert "@jupyter/nbgrader" in federated, f"nbgrader's lab extension is not loaded: {sorted(federated)}"
+    assert not [d for d in config.get("disabledExtensions", []) if "nbgrader" in d]
+    page.locator(".lm-MenuBar-itemLabel", has_text="Nbgrader").first.wait_for(timeout=30000)
+    page.locator(f"{PANEL} .validate-button").first.click()
     dialog = page.locator(".jp-Dialog", has_text="Validation Results")
     dialog.wait_for(timeout=300000)
     shown = dialog.inner_text()
-    assert verdict.group(0) in " ".join(shown.split()), f"the CLI says {verdict.group(0)!r}, JupyterLab shows {shown[:600]!r}"
-    failing_cli = len(re.findall(r"The following cell failed:", cli.stdout))
-    assert shown.count("The following cell failed:") == failing_cli
+    # The CLI heads its report with the verdict; the dialog lists the same failing cells
+    # (or the same success message), each with its source and error.
+    cli_failed = failed_cells(cli.stdout)
+    assert failed_cells(shown) == cli_failed, f"the CLI reports {cli_failed}, JupyterLab {failed_cells(shown)}"
+    if verdict.group(1):
+        assert len(cli_failed) == int(verdict.group(1)) > 0
+        assert "NotImplementedError" in shown
+    else:
+        assert verdict.group(0) in " ".join(shown.split())
     ARTIFACTS.mkdir(parents=True, exist_ok=True)
     page.screenshot(path=str(ARTIFACTS / "lab-nbgrader-validate.png"))
     assert not [e for e in page.console_errors if "nbgrader" in e.lower()], page.console_errors
