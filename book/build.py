@@ -24,6 +24,7 @@ import concurrent.futures
 import copy
 import hashlib
 import json
+import multiprocessing
 import os
 import re
 import shutil
@@ -42,7 +43,7 @@ BEGIN_SOLUTION, END_SOLUTION = "### BEGIN SOLUTION", "### END SOLUTION"
 # more time than its interactive default (chapter 07's simulations may run more trials).
 BOOK_ENV = {"CAMGEO_BOOK": "1", "MPLBACKEND": "module://matplotlib_inline.backend_inline"}
 # Bump when the transformation below changes in a way that changes executed results.
-CACHE_VERSION = "1"
+CACHE_VERSION = "2"
 
 
 def chapters() -> list[str]:
@@ -135,8 +136,8 @@ def reader_notebook(chapter: str) -> nbformat.NotebookNode:
         if cell.cell_type == "code" and meta.get("solution"):
             stub = released.get(meta.get("grade_id"), student_stub(cell.source))
             cells.append(nbformat.v4.new_markdown_cell(
-                "```{admonition} Your task (as in the student notebook)\n:class: exercise-task\n\n"
-                "````python\n" + stub.rstrip() + "\n````\n```",
+                "`````{admonition} Your task (as in the student notebook)\n:class: exercise-task\n\n"
+                "````python\n" + stub.rstrip() + "\n````\n`````",
                 metadata={"book": {"role": "task"}},
                 id=cell_id("task", meta.get("grade_id") or str(len(cells)))))
             cell.source = drop_marker_lines(cell.source)
@@ -176,7 +177,8 @@ def page_links(chapter: str, url: str, branch: str) -> str:
 
 def cache_key(nb: nbformat.NotebookNode) -> str:
     h = hashlib.sha256(CACHE_VERSION.encode())
-    h.update(json.dumps([(c.cell_type, c.source) for c in nb.cells]).encode())
+    # only what runs: a change of prose needs no new execution (merge_outputs puts it in)
+    h.update(json.dumps([c.source for c in nb.cells if c.cell_type == "code"]).encode())
     h.update(json.dumps(sorted(BOOK_ENV.items())).encode())
     for path in sorted((REPO / "camgeo").rglob("*.py")) + [REPO / "data" / "registry.csv",
                                                           REPO / "environment.txt"]:
@@ -214,7 +216,9 @@ def execute_all(notebooks: dict, cache: Path, jobs: int, timeout: int) -> dict:
     for chapter in executed:
         print(f"  {chapter}: unchanged, from the execution cache")
     failures = []
-    with concurrent.futures.ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
+    # a fresh spawned process per chapter: a forked worker reusing its state once hung a kernel
+    with concurrent.futures.ProcessPoolExecutor(max_workers=max(1, jobs), max_tasks_per_child=1,
+                                                mp_context=multiprocessing.get_context("spawn")) as pool:
         futures = {pool.submit(execute_one, ch, nbformat.writes(notebooks[ch]), str(path), timeout): ch
                    for ch, path in todo.items()}
         for future in concurrent.futures.as_completed(futures):
@@ -236,7 +240,20 @@ def execute_all(notebooks: dict, cache: Path, jobs: int, timeout: int) -> dict:
         for stale in cache.glob(f"{chapter}-*.ipynb"):
             if stale != path:
                 stale.unlink()
-    return {ch: executed[ch] for ch in notebooks}
+    return {ch: merge_outputs(notebooks[ch], nbformat.read(executed[ch], as_version=4))
+            for ch in notebooks}
+
+
+def merge_outputs(current: nbformat.NotebookNode, executed: nbformat.NotebookNode) -> nbformat.NotebookNode:
+    """The current notebook (its prose may be newer) with the outputs of its cached run."""
+    ran = [c for c in executed.cells if c.cell_type == "code"]
+    code = [c for c in current.cells if c.cell_type == "code"]
+    assert [c.source for c in ran] == [c.source for c in code], "cache entry of another notebook"
+    merged = copy.deepcopy(current)
+    for cell, done in zip((c for c in merged.cells if c.cell_type == "code"), ran):
+        cell.outputs, cell.execution_count = done.outputs, done.execution_count
+    merged.metadata = executed.metadata
+    return merged
 
 
 # ---------------------------------------------------------------- pages
@@ -315,8 +332,7 @@ def demote_headings(text: str) -> str:
 def build_pages(executed: dict, src: Path, url: str, branch: str) -> None:
     (src / "chapters").mkdir(parents=True, exist_ok=True)
     cards, refs = [], []
-    for chapter, path in executed.items():
-        nb = nbformat.read(path, as_version=4)
+    for chapter, nb in executed.items():
         title, blurb = title_and_blurb(nb)
         first = next(i for i, c in enumerate(nb.cells) if c.cell_type == "markdown")
         nb.cells.insert(first + 1, nbformat.v4.new_markdown_cell(page_links(chapter, url, branch),
@@ -395,7 +411,7 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", type=Path, default=REPO / "build" / "book")
     parser.add_argument("--jobs", type=int, default=int(os.environ.get("BOOK_JOBS", 2)))
-    parser.add_argument("--timeout", type=int, default=900, help="seconds per cell")
+    parser.add_argument("--timeout", type=int, default=300, help="seconds per cell")
     args = parser.parse_args(argv)
     out = args.out.resolve()
     start = time.perf_counter()
