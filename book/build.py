@@ -348,7 +348,7 @@ def build_pages(executed: dict, src: Path, url: str, branch: str) -> None:
                      f"{image}\n{blurb}\n::::")
         section = references_section(nb)
         if section:
-            refs.append(f"## {title}\n\n{demote_headings(section)}")
+            refs.append(f"### {title}\n\n{demote_headings(demote_headings(section))}")
     cards_md = "\n\n".join(cards)
     index = (BOOK / "index.md").read_text().replace("{{ chapter_cards }}", cards_md)
     index = index.replace("{{ repository_url }}", url).replace("{{ branch }}", branch)

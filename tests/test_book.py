@@ -271,3 +271,14 @@ def test_a_cell_error_fails_the_build(tmp_path):
     with pytest.raises(SystemExit, match="failed to execute: 99_broken"):
         book.execute_all({"99_broken": nb}, tmp_path, jobs=1, timeout=60)
     assert not list(tmp_path.glob("99_broken-*.ipynb")), "a failed run must not enter the cache"
+
+
+def test_a_prose_edit_reuses_the_cached_run_and_a_code_edit_does_not():
+    nb = book.reader_notebook(CHAPTERS[0])
+    key = book.cache_key(nb)
+    prose = next(c for c in nb.cells if c.cell_type == "markdown")
+    prose.source += "\n\nOne more sentence."
+    assert book.cache_key(nb) == key
+    code = next(c for c in nb.cells if c.cell_type == "code")
+    code.source += "\nx_book_test = 1"
+    assert book.cache_key(nb) != key
