@@ -345,6 +345,7 @@ def test_null_vectors_by_svd(chapter, function):
     eig = sorted(c for c in calls if re.search(r"\beigh?\b|eigvalsh?", c))
     problems = ["%s %s: calls %s (the SVD of the design matrix is the rule)" % (chapter, function, ", ".join(eig))] if eig else []
     doc = _doc(chapter, function)
-    if not re.search(r"\d(\.\d+)?e-\d+", doc):
+    # the ratio as a number (1e-10), or as the tolerance argument it names ("<= rtol * the largest")
+    if not re.search(r"\d(\.\d+)?e-\d+|<=? ?rtol \*", doc):
         problems.append("%s %s: the docstring states no singular-value ratio for its degeneracy test" % (chapter, function))
     _report(problems)
