@@ -20,8 +20,10 @@ from autograder.checks import Check, Contract, allclose, custom, equal, same_rot
 
 # Library calls that would answer an exercise of this chapter.
 NO_ROTATION_LIBRARY = ("scipy.spatial.transform",)
+# mpmath's matrix functions would answer the exponentials too. Not the whole of mpmath or sympy: the
+# run-time guard then fires on any of their code, and sympy is the chapter's own derivation tool.
 NO_RODRIGUES = ("cv2.Rodrigues", "scipy.spatial.transform", "scipy.linalg.expm", "scipy.linalg.logm",
-                "mpmath", "sympy")   # mpmath.expm / sympy's Matrix.exp would answer the exponentials too
+                "mpmath.expm", "mpmath.logm")
 
 
 # ----------------------------------------------------------------------------- helpers
