@@ -678,3 +678,13 @@ UNREACHED_BRANCHES = {
     "ransac_homography": "the refit on the best consensus set shrinking below 4 inliers: the best set's own 4 points "
                          "are inliers of the refit whenever they were of the sample's fit",
 }
+
+
+# ------------------------------------------------------------------- quick checks (issue 13)
+# One case each: the answer is a letter, compared exactly. The written tasks (own_photos_report,
+# written_tilt_and_focal) are graded by hand and have no entry here.
+CHECKS += [
+    Check(grade_id="test_quick_ransac_samples", function="quick_ransac_samples", cases=lambda rng: [()], compare=equal()),
+    Check(grade_id="test_quick_flagged_photos", function="quick_flagged_photos", cases=lambda rng: [()], compare=equal()),
+    Check(grade_id="test_quick_tilt_free", function="quick_tilt_free", cases=lambda rng: [()], compare=equal()),
+]
