@@ -13,7 +13,7 @@ calibration functions); the grader scans the answer cell and the student's cells
 """
 import numpy as np
 
-from autograder.checks import Check, Contract, allclose, custom, equal, same_rotation, short, up_to_scale
+from autograder.checks import Check, Contract, allclose, custom, equal, same_rotation, short, symbolic, up_to_scale
 
 NO_HOMOGRAPHY = ("cv2.findHomography", "cv2.getPerspectiveTransform")
 NO_PROJECTION = ("cv2.projectPoints",)
@@ -680,10 +680,13 @@ UNREACHED_BRANCHES = {
 }
 
 
-# ------------------------------------------------------------------- quick checks (issue 13)
-# One case each: the answer is a letter, compared exactly. The written tasks (own_photos_report,
+# ------------------------------------------------------- the derivation and the quick checks (issue 13)
+# One case each: the derivation's sympy expression is compared as a function of w and s (both
+# positive, autograder.symbolic); a quick check's letter exactly. The written tasks (own_photos_report,
 # written_tilt_and_focal) are graded by hand and have no entry here.
 CHECKS += [
+    Check(grade_id="test_derive_expected_samples", function="derive_expected_samples", cases=lambda rng: [()],
+          compare=symbolic(symbols=("w", "s"), assumptions={"w": {"positive": True}, "s": {"positive": True}})),
     Check(grade_id="test_quick_ransac_samples", function="quick_ransac_samples", cases=lambda rng: [()], compare=equal()),
     Check(grade_id="test_quick_flagged_photos", function="quick_flagged_photos", cases=lambda rng: [()], compare=equal()),
     Check(grade_id="test_quick_tilt_free", function="quick_tilt_free", cases=lambda rng: [()], compare=equal()),

@@ -492,3 +492,14 @@ def quick_tilt_free():
     return chr(ord("a"))
 '''),
 ]
+
+HONEST += [
+    ("derive_expected_samples: q times the derivative of the geometric series at x = 1 - q", '''
+def derive_expected_samples():
+    w, s = sp.Symbol("w", positive=True), sp.Symbol("s", positive=True)
+    x = sp.Symbol("x")
+    q = w ** s
+    # sum_k k x^(k-1) = d/dx sum_k x^k = d/dx 1 / (1 - x), for |x| < 1
+    return sp.simplify(q * sp.diff(1 / (1 - x), x).subs(x, 1 - q))
+'''),
+]
