@@ -142,6 +142,17 @@ def _near_line(target):
     return M, _apply_h(H, M)
 
 
+def _compare_homography(expected, got, args):
+    """Unit Frobenius norm with H[2, 2] >= 0 (the course's convention), then the reference's H."""
+    g = np.asarray(got, dtype=float) if isinstance(got, np.ndarray) else None
+    if g is None or g.shape != (3, 3):
+        return False, "expected a (3, 3) array, got %s" % short(got)
+    if abs(np.linalg.norm(g) - 1) > 1e-9 or g[2, 2] < -1e-12:
+        return False, ("H must have unit Frobenius norm and H[2, 2] >= 0 (chapter 00's convention); got "
+                       "|H|_F = %.6g, H[2, 2] = %.6g" % (np.linalg.norm(g), g[2, 2]))
+    return up_to_scale(atol=1e-8)(expected, g, args)
+
+
 def _cases_homography_dlt(rng):
     cases = []
     for noise in (0.0, 0.5):
@@ -153,19 +164,19 @@ def _cases_homography_dlt(rng):
     return cases
 
 
-_M_IN, _m_IN = _near_line(2e-6)
-_M_OUT, _m_OUT = _near_line(5e-7)
+_M_IN, _m_IN = _near_line(2e-8)
+_M_OUT, _m_OUT = _near_line(5e-9)
 _H0 = np.array([[2.0, 0.1, 50.0], [-0.1, 1.9, 40.0], [1e-4, 2e-4, 1.0]])
 _SQ = np.array([[0.0, 0.0], [100.0, 0.0], [100.0, 100.0], [0.0, 100.0], [50.0, 30.0]])
 HOMOGRAPHY_DLT_CONTRACTS = [
-    Contract("H[2, 2] = 1, exact for noise-free points", (_SQ, _apply_h(_H0, _SQ))),
+    Contract("|H|_F = 1 and H[2, 2] >= 0, exact for noise-free points", (_SQ, _apply_h(_H0, _SQ))),
     Contract("ValueError for N < 4", (_SQ[:3], _apply_h(_H0, _SQ[:3]))),
     Contract("ValueError for mismatched shapes", (_SQ, _apply_h(_H0, _SQ)[:4])),
     Contract("ValueError for coincident points", (np.ones((5, 2)), _apply_h(_H0, _SQ))),
     Contract("ValueError for points on a line", (np.column_stack([np.arange(6.0), 2 * np.arange(6.0)]),
                                                  _apply_h(_H0, np.column_stack([np.arange(6.0), 2 * np.arange(6.0)])))),
-    Contract("second-smallest singular value just above 1e-6 times the largest: a homography", (_M_IN, _m_IN)),
-    Contract("second-smallest singular value just below 1e-6 times the largest: ValueError", (_M_OUT, _m_OUT)),
+    Contract("second-smallest singular value just above 1e-8 times the largest (s8 = 2e-8 s1): a homography", (_M_IN, _m_IN)),
+    Contract("second-smallest singular value just below 1e-8 times the largest (s8 = 5e-9 s1): ValueError", (_M_OUT, _m_OUT)),
 ]
 
 
@@ -205,8 +216,9 @@ def _compare_ransac(expected, got, args):
     ok, msg = up_to_scale(atol=1e-8)(expected["H"], got["H"])
     if not ok:
         return False, "'H' is not the DLT refitted on the final inliers: " + msg
-    if not np.isclose(np.asarray(got["H"], float)[2, 2], 1.0):
-        return False, "'H' must be scaled so that H[2, 2] = 1"
+    gH = np.asarray(got["H"], float)
+    if abs(np.linalg.norm(gH) - 1) > 1e-9 or gH[2, 2] < -1e-12:
+        return False, "'H' must have unit Frobenius norm and H[2, 2] >= 0 (as homography_dlt returns it)"
     it = got["iterations"]
     if not isinstance(it, (int, np.integer)) or isinstance(it, bool):
         return False, "'iterations' must be an int, got %s" % short(it)
@@ -562,7 +574,7 @@ CALIBRATE_PLANAR_CONTRACTS = [
     Contract("ValueError for no more residuals than parameters (3 views of 4 points)",
              ([o[[0, 8, 45, 53]] for o in _co], [i[[0, 8, 45, 53]] for i in _ci], SIZE)),
     Contract("ValueError when the closed form has no real camera (B11 B22 <= 0)", _no_real_camera(3)),
-    Contract("ValueError when the closed form has no real camera (lambda / B11 <= 0)", _no_real_camera(1)),
+    Contract("ValueError when the closed form has no real camera (lambda / B11 <= 0)", _no_real_camera(2)),
     Contract("ValueError for a non-positive image size", (_co, _ci, (0, 480))),
 ]
 
@@ -648,7 +660,7 @@ PREDICT_FX_STD_CONTRACTS = [
 CHECKS = [
     Check("test_ransac_iterations", "ransac_iterations", _cases_ransac_iterations, equal(),
           contracts=RANSAC_ITERATIONS_CONTRACTS),
-    Check("test_homography_dlt", "homography_dlt", _cases_homography_dlt, up_to_scale(atol=1e-8), forbid=NO_HOMOGRAPHY,
+    Check("test_homography_dlt", "homography_dlt", _cases_homography_dlt, custom(_compare_homography), forbid=NO_HOMOGRAPHY,
           contracts=HOMOGRAPHY_DLT_CONTRACTS),
     Check("test_ransac_homography", "ransac_homography", _cases_ransac_homography, custom(_compare_ransac),
           forbid=NO_HOMOGRAPHY, contracts=RANSAC_HOMOGRAPHY_CONTRACTS),

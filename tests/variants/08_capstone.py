@@ -35,7 +35,8 @@ def homography_dlt(model_xy, image_uv):
     if sv[-2] < 1e-12 * sv[0]:
         raise ValueError("degenerate")
     H = np.linalg.inv(Tm) @ Vt[-1].reshape(3, 3) @ TM
-    return H / H[2, 2]
+    H = H / np.linalg.norm(H)
+    return -H if H[2, 2] < 0 else H
 '''),
     ("project_points: a point with Z_c = 0 does not raise (only Z_c < 0 does)", '''
 def project_points(K, dist, rvec, tvec, X):
@@ -202,10 +203,10 @@ def homography_dlt(model_xy, image_uv):
         rows.append(np.concatenate([np.zeros(3), -b[2] * a, b[1] * a]))
         rows.append(np.concatenate([b[2] * a, np.zeros(3), -b[0] * a]))
     _, s, Vt = np.linalg.svd(np.array(rows))
-    if s[-2] < 1e-6 * s[0]:
+    if s[-2] <= 1e-8 * s[0]:
         raise ValueError("degenerate")
     H = np.linalg.solve(Tm, Vt[-1].reshape(3, 3) @ TM)
-    return H / H[2, 2]
+    return np.sign(H[2, 2] or 1.0) * H / np.sqrt(np.sum(H * H))
 '''),
     ("ransac_homography: samples by permutation, a counter of consensus sizes", '''
 def ransac_homography(model_xy, image_uv, threshold, confidence=0.99, seed=0, max_iterations=1000):
