@@ -15,7 +15,7 @@ the names it uses; see CONTRIBUTING.md).
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from autograder.checks import Check, Contract, allclose, custom, same_rotation, short, up_to_scale
+from autograder.checks import Check, Contract, allclose, custom, equal, same_rotation, short, symbolic, up_to_scale
 
 NO_CALIBRATION = ("cv2.calibrateCamera", "cv2.findHomography", "cv2.getPerspectiveTransform",
                   "cv2.initCameraMatrix2D", "cv2.solvePnP", "cv2.projectPoints", "cv2.Rodrigues",
@@ -851,4 +851,22 @@ CHECKS = [
           forbid=NO_CALIBRATION, contracts=_CONTRACTS_CALIBRATE),
     Check("test_detect_square_corners", "detect_square_corners", _cases_detect, custom(_compare_corners),
           forbid=("cv2.findChessboardCorners", "cv2.findChessboardCornersSB"), contracts=_CONTRACTS_DETECT),
+]
+
+
+# ------------------------------------------------ derivations (graded symbolically) and quick checks
+# A derivation's answer is a sympy object; it crosses the wire as an expression tree and is compared
+# with the reference's in the grader's process (autograder.symbolic), as a function of the symbols the
+# exercise names. A quick check has one case and one answer.
+CHECKS += [
+    Check(grade_id="test_derive_zhang_v", function="derive_zhang_v", cases=lambda rng: [()],
+          compare=symbolic(symbols=("hi1", "hi2", "hi3", "hj1", "hj2", "hj3"))),
+    Check(grade_id="test_derive_v0", function="derive_v0", cases=lambda rng: [()],
+          compare=symbolic(symbols=("B11", "B12", "B22", "B13", "B23", "B33"))),
+    Check(grade_id="test_quick_views_zero_skew", function="quick_views_zero_skew", cases=lambda rng: [()],
+          compare=equal()),
+    Check(grade_id="test_quick_parallel_planes", function="quick_parallel_planes", cases=lambda rng: [()],
+          compare=equal()),
+    Check(grade_id="test_quick_rms_noise", function="quick_rms_noise", cases=lambda rng: [()],
+          compare=equal()),
 ]

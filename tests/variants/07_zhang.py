@@ -609,3 +609,32 @@ def detect_square_corners(image, min_area=50.0, half_window=5):
     return pts.reshape(-1, 2).astype(np.float64)
 '''),
 ]
+
+# Issue 13: the derivations (graded symbolically) and the quick checks, written another way.
+HONEST += [
+    ("derive_zhang_v: the six products written out by hand", '''
+def derive_zhang_v():
+    a1, a2, a3, c1, c2, c3 = sp.symbols("hi1 hi2 hi3 hj1 hj2 hj3", real=True)
+    return sp.Matrix([a1 * c1, a1 * c2 + a2 * c1, a2 * c2, a3 * c1 + a1 * c3, a3 * c2 + a2 * c3, a3 * c3])
+'''),
+    ("derive_v0: Cramer's rule on B (u0, v0, 1) = lambda e3, left unsimplified", '''
+def derive_v0():
+    B11, B12, B22, B13, B23, B33 = sp.symbols("B11 B12 B22 B13 B23 B33", real=True)
+    M = sp.Matrix([[B11, B12], [B12, B22]])
+    rhs = sp.Matrix([-B13, -B23])
+    return sp.Matrix.hstack(M[:, 0], rhs).det() / M.det()
+'''),
+    ("quick_views_zero_skew: rows needed over rows per view", '''
+def quick_views_zero_skew():
+    return int(np.ceil((6 - 1 - 1) / 2))
+'''),
+    ("quick_parallel_planes: the letter of 'dependent rows'", '''
+def quick_parallel_planes():
+    return {"works": "a", "dependent rows": "b", "only 90 degrees": "c"}["dependent rows"]
+'''),
+    ("quick_rms_noise: sqrt(2) sigma", '''
+def quick_rms_noise():
+    return dict(zip((1.0, 2 ** 0.5, 2 ** -0.5, 2.0), "abcd"))[2 ** 0.5]
+'''),
+]
+
