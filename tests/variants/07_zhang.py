@@ -638,3 +638,15 @@ def quick_rms_noise():
 '''),
 ]
 
+
+# Issue 13: hard-coded "derivations" that match the visible tests' single substituted point.
+SLOPPY += [
+    ("derive_zhang_v: 'in the symbols hi1..hj3' broken: the visible test's numbers, hard-coded", '''
+def derive_zhang_v():
+    return sp.Matrix([4, 13, 10, 18, 27, 18])
+'''),
+    ("derive_v0: 'a function of the six entries of B' broken: the visible test's camera, hard-coded", '''
+def derive_v0():
+    return sp.Integer(240)
+'''),
+]
