@@ -37,7 +37,7 @@ from autograder.notebook import strip_magics
 
 REPO = pathlib.Path(__file__).resolve().parent.parent
 THRESHOLD = 0.6
-MIN_NODES = 80
+MIN_NODES = 60       # 80 let the known _project_true leak through once more answers joined the boilerplate
 SIMILAR = 0.8        # two statements match when their token sequences are this similar (difflib ratio)
 LEAKY = "243bc3239fc19e0a17760ca4665b15715a7dc828"   # before the fixes of issue 17
 KEEP = set(dir(builtins)) | {"np", "numpy", "cv2", "sp", "sympy", "scipy", "math", "plt", "Rotation",
