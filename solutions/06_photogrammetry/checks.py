@@ -571,6 +571,8 @@ CHECKS += [
     Check(grade_id="test_derive_gain_ratio", function="derive_gain_ratio",
           cases=lambda rng: [()],
           compare=symbolic(symbols=("x", "c", "mu"), assumptions={"mu": {"positive": True}})),
+    Check(grade_id="test_derive_gauss_newton_step", function="derive_gauss_newton_step",
+          cases=lambda rng: [()], compare=symbolic(symbols=("x1", "x2"))),
     Check(grade_id="test_quick_behind_camera", function="quick_behind_camera",
           cases=lambda rng: [()], compare=equal()),
     Check(grade_id="test_quick_residual_count", function="quick_residual_count",

@@ -485,6 +485,13 @@ def derive_translation_jacobian():
     u_minus_u0, v_minus_v0 = (al * x + ga * y) / z, be * y / z
     return sp.Matrix([[al, ga, -u_minus_u0], [0, be, -v_minus_v0]]) / z
 '''),
+    ("derive_gauss_newton_step: h = -J^{-1} r (J is square and invertible here), by hand", '''
+def derive_gauss_newton_step():
+    a, b = sp.symbols("x1 x2", real=True)
+    J = sp.Matrix([[-1, 0], [-20 * a, 10]])
+    r = sp.Matrix([1 - a, 10 * (b - a**2)])
+    return -J.inv() * r
+'''),
     ("derive_gain_ratio: L(0) - L(h) = -h g - A h^2 / 2, not simplified", '''
 def derive_gain_ratio():
     x, c = sp.symbols("x c", real=True)
