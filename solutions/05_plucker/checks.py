@@ -480,6 +480,8 @@ _POINTS = ("A_x", "A_y", "A_z", "B_x", "B_y", "B_z")
 _PLANES = tuple("p%d" % k for k in range(1, 5)) + tuple("q%d" % k for k in range(1, 5))
 
 CHECKS += [
+    Check(grade_id="test_derive_line_point_direction", function="derive_line_point_direction",
+          cases=lambda rng: [()], compare=symbolic(symbols=("A_x", "A_y", "A_z", "d_x", "d_y", "d_z"))),
     Check(grade_id="test_derive_origin_distance", function="derive_origin_distance",
           cases=lambda rng: [()], compare=symbolic(symbols=_POINTS)),
     Check(grade_id="test_derive_plane_meet", function="derive_plane_meet",

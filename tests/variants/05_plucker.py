@@ -282,6 +282,13 @@ def recover_camera(Mt):
 
 # Issue 13: the derivations (graded symbolically) and the quick checks, written another way.
 HONEST += [
+    ("derive_line_point_direction: A ^ (A + d) with the minors written out", '''
+def derive_line_point_direction():
+    ax, ay, az, dx, dy, dz = sp.symbols("A_x A_y A_z d_x d_y d_z", real=True)
+    bx, by, bz = ax + dx, ay + dy, az + dz
+    return sp.expand(sp.Matrix([ax * by - ay * bx, ax * bz - az * bx, ax - bx,
+                                ay * bz - az * by, ay - by, az - bz]))
+'''),
     ("derive_origin_distance: the norm of the foot of the perpendicular, without Plücker coordinates", '''
 def derive_origin_distance():
     P = sp.symbols("A_x A_y A_z B_x B_y B_z", real=True)
