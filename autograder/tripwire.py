@@ -537,7 +537,9 @@ class Guard:
         """Forbidden objects the function can reach where no tripwire could be put."""
         seen, stack, hits = set(), [(fn, getattr(fn, "__name__", "the function"))], []
         origs = {i: n for i, (o, n) in self._targets.items()}
-        forbidden_types = tuple(o for o, _n in self._targets.values() if isinstance(o, type))
+        # typing protocols refuse isinstance() unless runtime-checkable; no instance is "of" one
+        forbidden_types = tuple(o for o, _n in self._targets.values()
+                                if isinstance(o, type) and not getattr(o, "_is_protocol", False))
         budget = limit
         while stack and budget > 0:
             obj, where = stack.pop()

@@ -92,7 +92,10 @@ def test_so3_exp_in_the_sandbox(tmp_path):
                           "    return m.Rotation.from_rotvec(np.asarray(w, float)).as_matrix()\n",
         # the course's shared camgeo uses scipy's Rotation internally: allowed (library code)
         "honest": "import importlib\nfrom camgeo.scenes import random_rotation\n"
-                  "def so3_exp(w):\n    w = np.asarray(w, float)\n    th = getattr(np.linalg, 'norm')(w)\n"
+                  "def so3_exp(w):\n    w = np.asarray(w, float)\n"
+                  "    if w.size != 3:\n        raise ValueError('rvec must have exactly 3 elements')\n"
+                  "    w = w.reshape(3)\n"
+                  "    th = getattr(np.linalg, 'norm')(w)\n"
                   "    assert abs(np.linalg.det(random_rotation(np.random.default_rng(0))) - 1) < 1e-9\n"
                   "    if th < 1e-12:\n        return importlib.import_module('numpy').eye(3) + hat(w)\n"
                   "    K = hat(w / th)\n    return np.eye(3) + np.sin(th) * K + (1 - np.cos(th)) * (K @ K)\n",
