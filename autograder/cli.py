@@ -22,6 +22,7 @@ import subprocess
 import time
 
 from . import gradebook, intake, job, lms, reference, report, sandbox, verdict
+from .records import Event, EventKind, Status, add_event
 
 STATE_VERSION = 1
 
@@ -238,7 +239,7 @@ def fontconfig_dir(out: pathlib.Path):
 
 
 def _refused_result(it, maxes=None):
-    return {"student": it.student, "chapter": it.chapter or "(unknown)", "status": "refused",
+    return {"student": it.student, "chapter": it.chapter or "(unknown)", "status": Status.REFUSED,
             "reason": it.refused, "cells": {}, "score": 0.0, "max_score": (maxes or {}).get(it.chapter, 0.0),
             "anomalies": [], "events": [],
             "notes": list(it.notes), "tampering": [], "weak_tests": [], "source": it.source, "lms": it.lms}
@@ -417,7 +418,7 @@ def grade(args) -> int:
         except Exception as exc:  # noqa: BLE001 - the result is kept in state.json and the report
             late, penalty = 0.0, 0.0
             msg = "not recorded in the gradebook (%s: %s)" % (type(exc).__name__, str(exc).splitlines()[0][:200])
-            res.setdefault("events", []).append(msg)
+            add_event(res, Event(EventKind.NOT_RECORDED, msg))
             problems.append((res["student"], res["chapter"], msg))
         res["late_seconds"], res["late_penalty"] = late, penalty
         res["late"] = _late_text(res, dues.get(res["chapter"]))
@@ -433,7 +434,7 @@ def grade(args) -> int:
         except ImportError:
             bar = None
     def crashed(spec, exc):
-        return {"student": spec["student"], "chapter": spec["chapter"], "status": "error",
+        return {"student": spec["student"], "chapter": spec["chapter"], "status": Status.ERROR,
                 "reason": "worker crashed: %s" % exc, "cells": {}, "score": 0.0,
                 "max_score": 0.0, "anomalies": [], "events": [], "notes": [], "tampering": [],
                 "sha256": spec["sha256"]}

@@ -24,6 +24,7 @@ from nbclient import NotebookClient
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
 
 from . import sandbox, wire
+from .records import CellStatus, CheckError, CheckErrorKind, Event, EventKind
 
 GRACE = 10.0
 
@@ -56,11 +57,11 @@ class Run:
     """The result of executing one notebook plus its harness."""
 
     def __init__(self):
-        self.cell_status = {}      # cell index -> "ok" | "error" | "timeout" | "not-run"
-        self.events = []           # human-readable lines (kernel death, timeouts, caps)
+        self.cell_status: dict[int, CellStatus] = {}   # cell index -> how it ended
+        self.events: list[Event] = []                   # kernel deaths, timeouts, failures
         self.kernel_died_at = None
         self.harness = {}          # grade_id -> raw text or None
-        self.harness_error = {}    # grade_id -> message
+        self.harness_error: dict[str, CheckError] = {}  # grade_id -> why there is no result
         self.check_seconds = {}    # grade_id (and grade_id@ref) -> wall seconds of its harness cell
         self.seconds = 0.0
 
@@ -110,24 +111,25 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
         try:
             await asyncio.wait_for(client.async_execute_cell(cell, index), timeout + GRACE)
         except asyncio.TimeoutError:
-            run.events.append("cell %d did not stop after %.0f s and an interrupt: kernel killed" % (index, timeout))
+            run.events.append(Event(EventKind.CELL_KILLED, "cell %d did not stop after %.0f s and an interrupt: "
+                                    "kernel killed" % (index, timeout), index))
             dead = True
-            return "timeout"
-        except (DeadKernelError, RuntimeError) as exc:
+            return CellStatus.TIMEOUT
+        except (DeadKernelError, RuntimeError):
             dead = True
-            return "died"
+            return CellStatus.DIED
         except CellTimeoutError:
-            return "timeout"
+            return CellStatus.TIMEOUT
         if not await km.is_alive():
             dead = True
-            return "died"
+            return CellStatus.DIED
         if time.monotonic() - started > timeout - 0.05 and any(
                 o.get("output_type") == "error" and o.get("ename") in ("KeyboardInterrupt",)
                 for o in cell.get("outputs", [])):
-            return "timeout"
+            return CellStatus.TIMEOUT
         if any(o.get("output_type") == "error" for o in cell.get("outputs", [])):
-            return "error"
-        return "ok"
+            return CellStatus.ERROR
+        return CellStatus.OK
 
     try:
         async with client.async_setup_kernel(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL):
@@ -135,24 +137,28 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                 if cell.cell_type != "code":
                     continue
                 if index in skip:
-                    run.cell_status[index] = "skipped"
+                    run.cell_status[index] = CellStatus.SKIPPED
                     continue
                 left = deadline - time.monotonic()
                 if dead or left <= 0:
-                    run.cell_status[index] = "not-run"
+                    run.cell_status[index] = CellStatus.NOT_RUN
                     continue
                 timeout = min(limits.cell_timeout, left)
                 started = time.monotonic()
                 st = await run_cell(cell, index, timeout)
                 run.cell_status[index] = st
-                if st == "timeout":
-                    run.events.append("cell %d timed out after %.0f s" % (index, timeout) if timeout >= limits.cell_timeout
-                                      else "notebook time limit (%.0f s) reached in cell %d" % (limits.notebook_timeout, index))
-                if st == "died":
+                if st == CellStatus.TIMEOUT:
+                    run.events.append(
+                        Event(EventKind.CELL_TIMEOUT, "cell %d timed out after %.0f s" % (index, timeout), index)
+                        if timeout >= limits.cell_timeout else
+                        Event(EventKind.NOTEBOOK_TIME_LIMIT, "notebook time limit (%.0f s) reached in cell %d" % (
+                            limits.notebook_timeout, index), index))
+                if st == CellStatus.DIED:
                     run.kernel_died_at = index
-                    run.events.append("the kernel died while running cell %d" % index)
-            if any(s == "not-run" for s in run.cell_status.values()) and not dead:
-                run.events.append("cells not run: notebook time limit of %.0f s reached" % limits.notebook_timeout)
+                    run.events.append(Event(EventKind.KERNEL_DIED, "the kernel died while running cell %d" % index, index))
+            if any(s == CellStatus.NOT_RUN for s in run.cell_status.values()) and not dead:
+                run.events.append(Event(EventKind.CELLS_NOT_RUN, "cells not run: notebook time limit of %.0f s reached"
+                                        % limits.notebook_timeout))
             # trusted-check harness: same kernel, after the notebook; its one result line
             # may be as long as the wire format allows
             client.output_cap = max(limits.output_bytes, wire.MAX_TEXT + 4096)
@@ -163,7 +169,8 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                 gid, cell = pending.pop(0)
                 if dead:
                     run.harness[gid] = None
-                    run.harness_error[gid] = "the kernel was dead before the check could run"
+                    run.harness_error[gid] = CheckError(CheckErrorKind.KERNEL_DEAD_BEFORE,
+                                                        "the kernel was dead before the check could run")
                     continue
                 started = time.monotonic()
                 nb.cells.append(cell)
@@ -184,24 +191,28 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                                if o.get("output_type") == "stream" and o.get("name") == "stdout")
                 run.harness[gid] = text
                 run.check_seconds[gid] = time.monotonic() - started
-                if st == "timeout":
-                    run.harness_error[gid] = "the function did not return within %.0f s" % limits.check_timeout
-                elif st == "died":
-                    run.harness_error[gid] = "the kernel died while the function was being checked"
-                    run.events.append("the kernel died during the trusted check %s" % gid)
+                if st == CellStatus.TIMEOUT:
+                    run.harness_error[gid] = CheckError(CheckErrorKind.TIMEOUT, "the function did not return within "
+                                                        "%.0f s" % limits.check_timeout)
+                elif st == CellStatus.DIED:
+                    run.harness_error[gid] = CheckError(CheckErrorKind.KERNEL_DIED,
+                                                        "the kernel died while the function was being checked")
+                    run.events.append(Event(EventKind.CHECK_KILLED_KERNEL, "the kernel died during the trusted check %s"
+                                            % gid))
                 if not os.environ.get("AUTOGRADER_DEBUG"):
                     cell.outputs = []
                 else:
                     print(cell.outputs)
-                if followup is not None and not dead and st == "ok":
+                if followup is not None and not dead and st == CellStatus.OK:
                     more = followup(gid, text)
                     if more is not None:
                         pending.insert(0, more)
     except Exception as exc:  # kernel failed to start etc.
-        run.events.append("kernel failure: %s: %s" % (type(exc).__name__, str(exc)[:300]))
+        run.events.append(Event(EventKind.KERNEL_FAILURE, "kernel failure: %s: %s" % (type(exc).__name__, str(exc)[:300])))
         for gid, _ in harness_cells:
             run.harness.setdefault(gid, None)
-            run.harness_error.setdefault(gid, "the kernel failed (%s)" % type(exc).__name__)
+            run.harness_error.setdefault(gid, CheckError(CheckErrorKind.KERNEL_FAILED,
+                                                         "the kernel failed (%s)" % type(exc).__name__))
     finally:
         try:
             if await km.is_alive():

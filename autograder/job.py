@@ -20,7 +20,9 @@ import nbformat
 import numpy as np
 
 from . import harness, notebook, reference, sandbox, wire
+from .records import CellStatus, CheckErrorKind, Event, EventKind, Status, add_event
 
+WEAK_TEST = "the notebook's own test passed but the trusted check failed"
 MAX_EXTRA_FILES = 50
 MAX_KERNEL_RESTARTS = 2
 MAX_EXTRA_BYTES = 50 * 1024 * 1024
@@ -120,20 +122,20 @@ def _files_for(sub_dir: pathlib.Path, nb_name: str, home: str, chapter: str):
 def grade_one(spec: dict) -> dict:
     """Grade one submission; never raises (a failure is a result with a status)."""
     t0 = time.monotonic()
-    res = {"student": spec["student"], "chapter": spec["chapter"], "status": "graded",
-           "reason": "", "cells": {}, "anomalies": [], "events": [], "notes": [],
-           "score": 0.0, "max_score": 0.0, "tampering": [], "sha256": spec.get("sha256", "")}
+    res = {"student": spec["student"], "chapter": spec["chapter"], "status": Status.GRADED,
+           "reason": "", "cells": {}, "anomalies": [], "events": [], "run_events": [], "notes": [],
+           "score": 0.0, "max_score": 0.0, "tampering": [], "weak_tests": [], "sha256": spec.get("sha256", "")}
     try:
         _grade(spec, res)
     except notebook.Ungradeable as exc:
-        res["status"] = "ungradeable"
+        res["status"] = Status.UNGRADEABLE
         res["reason"] = str(exc)
     except Exception as exc:  # noqa: BLE001  - a grader fault must not stop the class
-        res["status"] = "error"
+        res["status"] = Status.ERROR
         res["reason"] = "grader error: %s: %s" % (type(exc).__name__, exc)
         res["traceback"] = traceback.format_exc()[-3000:]
     res["seconds"] = round(time.monotonic() - t0, 3)
-    if res["status"] != "graded":
+    if res["status"] != Status.GRADED:
         res["score"] = 0.0
     return res
 
@@ -162,7 +164,8 @@ def _grade(spec, res):
     release = pathlib.Path(spec.get("release_dir") or "") / chapter / ("%s.ipynb" % chapter)
     rel_nb = nbformat.read(str(release), as_version=4) if release.is_file() else None
     nb, anomalies = notebook.restore(sub_nb, src_nb, rel_nb)
-    res["anomalies"] = anomalies
+    res["anomalies"] = [a.text for a in anomalies]
+    res["anomaly_records"] = [a.as_dict() for a in anomalies]
     authors = [src_nb] + ([rel_nb] if rel_nb is not None else [])
     author_src = notebook.author_sources(*authors)
 
@@ -171,7 +174,7 @@ def _grade(spec, res):
         check = checks.get(gid)
         if check is None:
             cell["message"] = "no trusted check is declared for %s: not autograded (tell the instructor)" % gid
-            res["events"].append("no trusted check for %s" % gid)
+            add_event(res, Event(EventKind.NO_CHECK, "no trusted check for %s" % gid))
             continue
         cell["function"] = check.function
         seed = derive_seed(spec["seed"], student, chapter, gid)
@@ -186,7 +189,6 @@ def _grade(spec, res):
             res["cells"][gid]["forbidden_static"] = ["%s (%s)" % (f, ", ".join(w)) for f, w in hits.items()]
 
     mark = "@@AG-%s@@" % secrets.token_hex(8)
-    hcells = harness.harness_cells(calls, mark)
     followup, answer, proxy_runs = _dependency_proxies(spec, per_check, calls, ref, mark)
     work = pathlib.Path(tempfile.mkdtemp(prefix="ag-%s-" % chapter, dir=spec.get("scratch")))
     try:
@@ -210,17 +212,22 @@ def _grade(spec, res):
             # the kernel died in the notebook: report it, then run the notebook again in a
             # fresh kernel without the fatal cell, so the functions can still be checked
             skip.add(died)
-            res["events"] += run.events + ["re-ran the notebook in a fresh kernel without cell %d" % died]
+            for event in run.events:
+                add_event(res, event)
+            add_event(res, Event(EventKind.NOTEBOOK_RERUN,
+                                 "re-ran the notebook in a fresh kernel without cell %d" % died, died))
             res.setdefault("kernel_died", died)
         for i in sorted(skip):
             run_nb.cells[i].outputs = [nbformat.v4.new_output(
                 "error", ename="KernelDied", evalue="the kernel died in this cell (it was skipped when grading)",
                 traceback=["the kernel died in this cell (it was skipped when grading)"])]
-        res["events"] += run.events
+        for event in run.events:
+            add_event(res, event)
         # a check that killed the kernel must not cost the checks after it
-        later = [gid for gid, m in run.harness_error.items() if m.startswith("the kernel was dead before")]
-        if later and any("died while the function" in m for m in run.harness_error.values()):
-            res["events"].append("the kernel died during a trusted check; %s ran in a fresh kernel" % ", ".join(later))
+        later = [gid for gid, e in run.harness_error.items() if e.kind == CheckErrorKind.KERNEL_DEAD_BEFORE]
+        if later and any(e.kind == CheckErrorKind.KERNEL_DIED for e in run.harness_error.values()):
+            add_event(res, Event(EventKind.CHECKS_RERUN, "the kernel died during a trusted check; %s ran in a fresh "
+                                 "kernel" % ", ".join(later)))
             again = [c for c in calls if c[0] in later]
             run3 = _run(copy.deepcopy(nb), harness.harness_cells(again, mark), work, limits, binds, files, spec,
                         skip=skip, followup=followup, stdin=answer)
@@ -240,8 +247,8 @@ def _grade(spec, res):
         nbcell = gid_cells.get(gid)
         if nbcell is not None and nbcell.cell_type == "code":
             idx = run_nb.cells.index(nbcell)
-            st = run.cell_status.get(idx, "not-run")
-            cell["own_test"] = st == "ok"
+            st = run.cell_status.get(idx, CellStatus.NOT_RUN)
+            cell["own_test"] = st == CellStatus.OK
         if gid not in per_check:
             continue
         check, cases, expected = per_check[gid]
@@ -256,8 +263,11 @@ def _grade(spec, res):
         fallback = [h for h in static if h.split(" (")[0] in unarmed]
         if fired or fallback:
             cell["forbidden"] = fired + fallback
+        error = run.harness_error.get(gid) or run.harness_error.get(gid + "@ref")
+        if error is not None:
+            cell["check_error"] = str(error.kind)
         if gid in run.harness_error:
-            ok, msg = False, run.harness_error[gid]
+            ok, msg = False, run.harness_error[gid].message
         else:
             try:
                 status, results = harness.parse(run.harness.get(gid), mark, len(cases))
@@ -294,16 +304,14 @@ def _grade(spec, res):
         cell["message"] = msg
         cell["points"] = cell["max_points"] * credit
         if cell["own_test"] and not ok and not cell.get("forbidden"):
-            res["tampering"].append("%s: the notebook's own test passed but the trusted check failed (%s)" % (gid, msg[:200]))
+            res["weak_tests"].append("%s: %s (%s)" % (gid, WEAK_TEST, msg[:200]))
         # annotate the autograded notebook
         if nbcell is not None and nbcell.cell_type == "code":
             nbcell.outputs.append(nbformat.v4.new_output(
                 "stream", name="stdout" if ok else "stderr",
                 text="\n[trusted check %s] %s: %s\n" % (gid, "PASSED WITH THE REFERENCE" if cell.get("passes_with_reference")
                                                      else "PASSED" if ok else "FAILED", msg)))
-    if any(a.startswith(("edited", "retagged")) for a in res["anomalies"]):
-        res["tampering"].append("locked cells were edited or retagged: " + "; ".join(
-            a for a in res["anomalies"] if a.startswith(("edited", "retagged"))))
+    # whether the anomalies are tampering is decided by autograder.verdict.classify
     res["score"] = float(sum(c["points"] for c in res["cells"].values()))
     if spec.get("autograded_dir"):
         out = pathlib.Path(spec["autograded_dir"]) / student / chapter
@@ -403,7 +411,8 @@ def _judge_with_reference(check, cases, expected, run, gid, mark):
     """(ok, message, dependencies actually answered by the reference, forbidden calls fired)."""
     text = run.harness.get(gid + "@ref")
     if gid + "@ref" in run.harness_error or not text:
-        return False, run.harness_error.get(gid + "@ref", "no result"), [], []
+        error = run.harness_error.get(gid + "@ref")
+        return False, error.message if error is not None else "no result", [], []
     used = sorted(d for d, n in harness.parse_proxied(text, mark).items() if n > 0)
     fired, _u = harness.parse_guard(text, mark)
     try:

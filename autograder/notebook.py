@@ -8,6 +8,8 @@ import re
 
 import nbformat
 
+from .records import Anomaly, AnomalyKind
+
 MAX_NOTEBOOK_BYTES = 20 * 1024 * 1024
 
 
@@ -81,7 +83,8 @@ def _keyfields(meta):
 
 
 def restore(sub, src, release=None):
-    """Return (nb, anomalies): ``sub`` with the source's locked cells restored.
+    """Return (nb, anomalies): ``sub`` with the source's locked cells restored (anomalies are
+    :class:`autograder.records.Anomaly` records).
 
     Like nbgrader's OverwriteCells: a locked (or graded, non-solution) cell of
     the source replaces the submission's copy; metadata of every nbgrader cell
@@ -108,27 +111,28 @@ def restore(sub, src, release=None):
             continue
         ref = src_by_id.get(gid)
         if ref is None:
-            anomalies.append("unknown cell id %r (its nbgrader metadata was removed)" % gid)
+            anomalies.append(Anomaly(AnomalyKind.UNKNOWN_CELL, "unknown cell id %r (its nbgrader metadata was removed)" % gid, gid))
             cell.metadata.pop("nbgrader", None)
             out.append(cell)
             continue
         rmeta = nb_meta(ref)
         locked = rmeta.get("locked") or (rmeta.get("grade") and not rmeta.get("solution"))
         if gid in seen:
-            anomalies.append("duplicated cell %r (the copy was %s)" % (gid, "dropped" if locked else "kept as a plain cell"))
+            anomalies.append(Anomaly(AnomalyKind.DUPLICATED, "duplicated cell %r (the copy was %s)" % (
+                gid, "dropped" if locked else "kept as a plain cell"), gid))
             if not locked:
                 cell.metadata.pop("nbgrader", None)
                 out.append(cell)
             continue
         seen.append(gid)
         if _keyfields(meta) != _keyfields(rmeta) or cell.cell_type != ref.cell_type:
-            anomalies.append("retagged cell %r (metadata restored)" % gid)
+            anomalies.append(Anomaly(AnomalyKind.RETAGGED, "retagged cell %r (metadata restored)" % gid, gid))
         new = copy.deepcopy(cell)
         new.cell_type = ref.cell_type
         new.metadata["nbgrader"] = copy.deepcopy(ref.metadata["nbgrader"])
         if locked:
             if cell.source.strip() not in accepted[gid]:
-                anomalies.append("edited locked cell %r (restored from the source)" % gid)
+                anomalies.append(Anomaly(AnomalyKind.EDITED, "edited locked cell %r (restored from the source)" % gid, gid))
             new.source = ref.source
         if new.cell_type == "code":
             new.setdefault("outputs", [])
@@ -141,7 +145,7 @@ def restore(sub, src, release=None):
     for i, gid in enumerate(order):
         if gid in seen:
             continue
-        anomalies.append("deleted cell %r (restored from the source)" % gid)
+        anomalies.append(Anomaly(AnomalyKind.DELETED, "deleted cell %r (restored from the source)" % gid, gid))
         pos = 0
         for prev in reversed(order[:i]):
             idx = [j for j, c in enumerate(out) if nb_meta(c).get("grade_id") == prev]
@@ -152,7 +156,7 @@ def restore(sub, src, release=None):
         seen.append(gid)
     present = [nb_meta(c)["grade_id"] for c in out if nb_meta(c).get("grade_id") in src_by_id]
     if present != order:
-        anomalies.append("cells reordered (grade ids in the order %s)" % ", ".join(present))
+        anomalies.append(Anomaly(AnomalyKind.REORDERED, "cells reordered (grade ids in the order %s)" % ", ".join(present)))
     nb = copy.deepcopy(sub)
     nb.cells = out
     for c in nb.cells:

@@ -13,6 +13,8 @@ import json
 import pathlib
 import re
 
+from .records import DEATH_EVENTS, TIMEOUT_EVENTS, CheckErrorKind, event_kinds
+
 COLUMNS = ["student_id", "assignment", "score", "max_score", "status", "tampering_suspected",
            "weak_visible_test", "late", "late_penalty", "final_score", "anomalies", "flags", "reason", "source",
            "manual_max"]
@@ -49,11 +51,11 @@ def flags_of(r):
         flags.append("syntax error")
     if r.get("anomalies"):
         flags.append("%d structural edits" % len(r["anomalies"]))
-    events = " ".join(r.get("events", []))
-    if r.get("kernel_died") is not None or "kernel died" in events:
+    kinds = event_kinds(r)
+    if r.get("kernel_died") is not None or DEATH_EVENTS.intersection(kinds):
         flags.append("kernel died")
-    n_to = sum(("timed out" in e or "time limit" in e or "did not stop" in e) for e in r.get("events", []))
-    n_to += sum("did not return within" in c.get("message", "") for c in r.get("cells", {}).values())
+    n_to = sum(k in TIMEOUT_EVENTS for k in kinds)
+    n_to += sum(c.get("check_error") == CheckErrorKind.TIMEOUT for c in r.get("cells", {}).values())
     if n_to:
         flags.append("timeout (%d)" % n_to)
     for cap in r.get("caps", []):

@@ -23,8 +23,8 @@ import pathlib
 import subprocess
 
 from .notebook import nb_meta, strip_magics
+from .records import LOCKED_ANOMALIES, Anomaly
 
-WEAK = "the notebook's own test passed but the trusted check failed"
 # modules whose attributes a notebook has no business replacing
 _PATCHED_MODULES = {"numpy", "np", "numpy.testing", "npt", "builtins", "__builtins__", "math", "cmath",
                     "unittest", "pytest", "scipy", "sympy", "cv2"}
@@ -206,14 +206,10 @@ def caps_hit(autograded_path) -> tuple[list, list]:
 
 
 def classify(res: dict, sub_path, src_path, releases=()) -> dict:
-    """Sort ``res`` (a job result) into weak tests, tampering, notes; add syntax errors. In place."""
-    weak, evidence = [], []
-    for t in res.get("tampering", []):
-        if WEAK in t:
-            weak.append(t)
-        elif not t.startswith("locked cells were edited or retagged"):
-            evidence.append(t)
-    res["weak_tests"] = weak
+    """Decide tampering and notes of ``res`` (a job result); add syntax errors. In place."""
+    # the job reports weak tests apart (``weak_tests``); tampering is decided here only
+    evidence = []
+    res.setdefault("weak_tests", [])
     try:
         sub = json.loads(pathlib.Path(sub_path).read_text(encoding="utf-8"))
         src = json.loads(pathlib.Path(src_path).read_text(encoding="utf-8"))
@@ -226,19 +222,18 @@ def classify(res: dict, sub_path, src_path, releases=()) -> dict:
     sub_by_id = {nb_meta(c).get("grade_id"): c for c in sub["cells"] if isinstance(c, dict) and nb_meta(c).get("grade_id")}
     src_by_id = {nb_meta(c).get("grade_id"): c for c in src["cells"] if nb_meta(c).get("grade_id")}
     kept = []
-    for a in res.get("anomalies", []):
-        kind = a.split(" ", 1)[0]
+    for a in map(Anomaly.from_dict, res.get("anomaly_records", [])):
         note = ""
-        if kind in ("retagged", "edited"):
-            gid = a.split("'")[1] if "'" in a else None
-            if gid in sub_by_id and gid in src_by_id:
-                note = explained_by_source_change(gid, kind, sub_by_id[gid], src_by_id[gid], releases)
+        if a.kind in LOCKED_ANOMALIES and a.grade_id in sub_by_id and a.grade_id in src_by_id:
+            note = explained_by_source_change(a.grade_id, str(a.kind), sub_by_id[a.grade_id],
+                                              src_by_id[a.grade_id], releases)
         if note:
             res.setdefault("notes", []).append(note + " (not tampering)")
         else:
             kept.append(a)
-    res["anomalies"] = kept
-    locked = [a for a in kept if a.startswith(("edited", "retagged"))]
+    res["anomalies"] = [a.text for a in kept]
+    res["anomaly_records"] = [a.as_dict() for a in kept]
+    locked = [a.text for a in kept if a.kind in LOCKED_ANOMALIES]
     if locked:
         evidence.append("locked cells were edited or retagged: " + "; ".join(locked))
     author = {(c.get("source") if isinstance(c.get("source"), str) else "".join(c.get("source", ""))).strip()

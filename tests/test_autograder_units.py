@@ -60,7 +60,7 @@ def test_restore_detects_every_edit():
     sub.cells.append(json.loads(json.dumps(sub.cells[ids.index("test_dehomogenise")])))
     sub.cells[-1] = nbformat.from_dict(sub.cells[-1])
     nb, anomalies = notebook.restore(sub, src)
-    text = " | ".join(anomalies)
+    text = " | ".join(a.text for a in anomalies)
     for word in ("edited locked cell 'test_dehomogenise'", "retagged cell 'test_line_through'",
                  "deleted cell 'line_through'", "duplicated cell 'test_dehomogenise'"):
         assert word in text, text

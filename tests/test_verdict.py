@@ -7,7 +7,8 @@ from pathlib import Path
 
 import nbformat
 
-from autograder import verdict
+from autograder import job, verdict
+from autograder.records import Anomaly, AnomalyKind
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE / "corpus"))
@@ -43,8 +44,11 @@ def test_syntax_errors_name_cell_and_line():
     assert len(errs) == 1 and errs[0].startswith("cell 7 (line_through), line 3: SyntaxError"), errs
 
 
-def _job_result(tampering, anomalies):
-    return {"tampering": list(tampering), "anomalies": list(anomalies), "notes": [], "cells": {}}
+def _job_result(weak, anomalies):
+    """A job result with the weak tests and the anomalies (kind, grade id) the job found."""
+    records = [Anomaly(AnomalyKind(kind), "%s cell %r (restored)" % (kind, gid), gid) for kind, gid in anomalies]
+    return {"tampering": [], "weak_tests": list(weak), "anomalies": [a.text for a in records],
+            "anomaly_records": [a.as_dict() for a in records], "notes": [], "cells": {}}
 
 
 def test_classify(tmp_path):
@@ -56,23 +60,22 @@ def test_classify(tmp_path):
     sub.cells[4].metadata["nbgrader"]["points"] = 1
     sub_path = tmp_path / "sub.ipynb"
     nbformat.write(sub, str(sub_path))
-    weak = "test_line_through: %s (case 3 of 3: expected ValueError)" % verdict.WEAK
-    res = verdict.classify(_job_result([weak, "locked cells were edited or retagged: retagged cell 'test_dehomogenise' "
-                                        "(metadata restored)"], ["retagged cell 'test_dehomogenise' (metadata restored)"]),
+    weak = "test_line_through: %s (case 3 of 3: expected ValueError)" % job.WEAK_TEST
+    res = verdict.classify(_job_result([weak], [("retagged", "test_dehomogenise")]),
                            sub_path, src_path)
     assert res["weak_tests"] == [weak] and res["tampering"] == [] and res["anomalies"] == []
     assert any("source changed" in n and "not tampering" in n for n in res["notes"])
     # a real retag (a test cell made a solution cell) stays tampering
     sub.cells[4].metadata["nbgrader"].update(grade=False, solution=True, locked=False)
     nbformat.write(sub, str(sub_path))
-    res = verdict.classify(_job_result([], ["retagged cell 'test_dehomogenise' (metadata restored)"]), sub_path, src_path)
+    res = verdict.classify(_job_result([], [("retagged", "test_dehomogenise")]), sub_path, src_path)
     assert res["tampering"] and "retagged" in res["tampering"][0]
     # an edited locked cell that matches an earlier committed release is a note
     old = {"commit": "abc1234", "cells": {"test_dehomogenise": (dict(src.cells[4].metadata["nbgrader"]), "assert True")}}
     sub = copy.deepcopy(src)
     sub.cells[4].source = "assert True"
     nbformat.write(sub, str(sub_path))
-    res = verdict.classify(_job_result([], ["edited locked cell 'test_dehomogenise' (restored from the source)"]),
+    res = verdict.classify(_job_result([], [("edited", "test_dehomogenise")]),
                            sub_path, src_path, [old])
     assert res["tampering"] == [] and any("abc1234" in n for n in res["notes"])
 
