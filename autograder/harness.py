@@ -122,6 +122,15 @@ def __ag_call(name, text, mark, forbid=(), proxies=(), cap=0):
 '''
 
 
+def kernel_source():
+    """The kernel-side code (wire format, tripwire, ``__ag_call``) sent with the first check.
+
+    :func:`autograder.job.run_locally` executes this same text in-process, so the contract
+    tests exercise the caller that students' functions meet in the kernel.
+    """
+    return _PRELUDE % {"src": WIRE_SRC, "trip": TRIPWIRE_SRC} + _CALL
+
+
 def harness_cells(calls, mark):
     """Code cells for a list of (grade_id, function, cases_wire_text[, forbid])."""
     cells = []
@@ -131,7 +140,7 @@ def harness_cells(calls, mark):
         forbid = tuple(call[3]) if len(call) > 3 else ()
         src = ""
         if first:
-            src = _PRELUDE % {"src": WIRE_SRC, "trip": TRIPWIRE_SRC} + _CALL
+            src = kernel_source()
             first = False
         src += "\n__ag_call(%r, %r, %r, %r)\n" % (function, text, mark, forbid)
         cells.append((gid, nbformat.v4.new_code_cell(src)))

@@ -423,28 +423,57 @@ def _judge_with_reference(check, cases, expected, run, gid, mark):
     return ok, msg, used, fired
 
 
-def run_locally(fn, cases):
-    """Call ``fn`` on each case in this process, results in the harness's format.
+def _local_name(name):
+    # in the kernel the notebook is ``__main__``; in-process the reference is its own module
+    return "__main__." + name.split(".", 1)[1] if name.startswith("reference_") and "." in name else name
 
-    For tests and tools only (``tests/test_checks.py``): student code is never
-    run this way by the grader.
+
+def run_locally(fn, cases, name=None, forbid=()):
+    """Call ``fn`` on each case in this process through the very kernel-side caller that the
+    grader sends into the student's kernel (:func:`autograder.harness.kernel_source`).
+
+    Returns ``(status, results, fired)``: the caller's status (``ok``, ``missing``,
+    ``not-callable``), its per-case results and the forbidden calls its run-time guard saw.
+    For tests and tools only (``tests/test_checks.py``): student code is never run this
+    way by the grader.
     """
-    out = []
-    for args in cases:
-        args = wire.loads(wire.dumps(tuple(args)))
-        try:
-            value = fn(*args)
-        except Exception as exc:  # noqa: BLE001
-            out.append({"raised": [_exc_name(c) for c in type(exc).__mro__], "msg": str(exc)[:300]})
-            continue
-        try:
-            out.append({"value": wire.loads(wire.dumps(value))})
-        except wire.WireError as exc:
-            out.append({"unencodable": str(exc)})
-    return out
+    import contextlib
+    import io
+    import sys
+
+    name = name or getattr(fn, "__name__", "f")
+    mark = "@@AG-%s@@" % secrets.token_hex(8)
+    namespace = {"__name__": "__main__", name: fn}
+    exec(compile(harness.kernel_source(), "<autograder harness>", "exec"), namespace)
+    cases = list(cases)
+    out = io.StringIO()
+    # the caller switches tracing off, as it must in the kernel; the test process keeps its own
+    trace, profile = sys.gettrace(), sys.getprofile()
+    try:
+        with contextlib.redirect_stdout(out):
+            namespace["__ag_call"](name, wire.dumps(cases), mark, tuple(forbid))
+    finally:
+        sys.settrace(trace)
+        sys.setprofile(profile)
+    text = out.getvalue()
+    status, results = harness.parse(text, mark, len(cases))
+    if status == "ok":
+        for r in results:
+            if "raised" in r:
+                r["raised"] = [_local_name(n) for n in r["raised"]]
+    fired, _unarmed = harness.parse_guard(text, mark)
+    return status, results, fired
 
 
 def check_against(check, ref, fn, seed=0):
-    """Judge ``fn`` against the reference on the check's cases for ``seed``: (ok, message)."""
+    """Judge ``fn`` against the reference on the check's cases for ``seed``: (ok, message).
+
+    As in the grader: the function is called by the kernel-side caller under the check's
+    run-time guard, and a forbidden call fails the check.
+    """
     _text, cases, expected = expected_results(check, ref, seed)
-    return judge(check, cases, expected, "ok", run_locally(fn, cases))
+    status, results, fired = run_locally(fn, cases, check.function, check.forbid)
+    ok, msg = judge(check, cases, expected, status, results)
+    if fired:
+        return False, "uses a forbidden call: %s" % "; ".join(fired)
+    return ok, msg
