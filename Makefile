@@ -8,11 +8,12 @@ RESULTS ?= results
 JOBS ?= 2
 PYTEST_ARGS ?= -n 2 --dist loadgroup
 
-.PHONY: help venv lab test release grade formgrader clean-outputs sandbox-tools browser-tools book bench clean
+.PHONY: help venv lab test lint release grade formgrader clean-outputs sandbox-tools browser-tools book bench clean
 
 help:
 	@echo "make lab       create .venv and open JupyterLab on the student notebooks"
 	@echo "make test      create .venv and run the whole test suite"
+	@echo "make lint      ruff on the grader and the benchmarks (rules in pyproject.toml)"
 	@echo "make release   regenerate notebooks/ from solutions/ (CHAPTERS=01_frames for one)"
 	@echo "make grade     grade SUBMISSIONS=submitted (folder or LMS zip) into RESULTS=results, JOBS=2, ROSTER=csv"
 	@echo "make formgrader  JupyterLab on the course root: manual grading at /formgrader"
@@ -47,6 +48,10 @@ browser-tools:
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
 	    apt-get update -qq && apt-get install -y -qq chromium >/dev/null; \
 	  else echo "chromium is missing: the browser tests will be skipped (apt-get install chromium)"; fi; }
+
+# ruff on the grader and the benchmarks (tests/ and camgeo/ are not yet clean: issue 16)
+lint: venv
+	$(BIN)/ruff check autograder benchmarks
 
 test: venv sandbox-tools browser-tools
 	MPLBACKEND=Agg $(BIN)/python -m pytest $(PYTEST_ARGS)

@@ -292,12 +292,14 @@ def same_rotation(atol: float = 1e-8):
             return False, "%s: got non-finite values %s" % (path, short(g))
         if e.shape[-2:] == (3, 3):
             E, G = e.reshape(-1, 3, 3), g.reshape(-1, 3, 3)
-            for i, (Ei, Gi) in enumerate(zip(E, G)):
+            for Ei, Gi in zip(E, G):
                 orth = np.max(np.abs(Gi.T @ Gi - np.eye(3)))
                 if orth > max(atol, 1e-6) * 10:
-                    return False, "%s: got a matrix that is not orthonormal (|R^T R - I| = %.3g): %s" % (path, orth, short(Gi))
+                    return False, "%s: got a matrix that is not orthonormal (|R^T R - I| = %.3g): %s" % (
+                        path, orth, short(Gi))
                 if np.linalg.det(Gi) < 0:
-                    return False, "%s: got a reflection (det = %.3g), not a rotation: %s" % (path, np.linalg.det(Gi), short(Gi))
+                    return False, "%s: got a reflection (det = %.3g), not a rotation: %s" % (
+                        path, np.linalg.det(Gi), short(Gi))
                 err = np.max(np.abs(Ei - Gi))
                 if err > atol:
                     hint = " (looks transposed: the inverse rotation)" if np.max(np.abs(Ei - Gi.T)) <= atol else ""
@@ -311,14 +313,16 @@ def same_rotation(atol: float = 1e-8):
                 if abs(n - 1) > max(atol, 1e-6) * 10:
                     return False, "%s: got a quaternion that is not unit (norm %.6g): %s" % (path, n, short(Gi))
                 if min(np.max(np.abs(Ei - Gi)), np.max(np.abs(Ei + Gi))) > atol:
-                    return False, "%s: a different rotation (quaternions compared up to sign, w first, atol=%g): expected %s, got %s" % (
+                    return False, ("%s: a different rotation (quaternions compared up to sign, w first, atol=%g): "
+                                   "expected %s, got %s") % (
                         path, atol, short(e), short(g))
             return True, ""
         if e.shape[-1:] == (3,):
             E, G = e.reshape(-1, 3), g.reshape(-1, 3)
             for Ei, Gi in zip(E, G):
                 if np.max(np.abs(rotvec_to_matrix(Ei) - rotvec_to_matrix(Gi))) > atol:
-                    return False, "%s: a different rotation (rotation vectors compared as matrices, atol=%g): expected %s, got %s" % (
+                    return False, ("%s: a different rotation (rotation vectors compared as matrices, atol=%g): "
+                                   "expected %s, got %s") % (
                         path, atol, short(e), short(g))
             return True, ""
         return False, "%s: the reference returned shape %s, which is not a rotation" % (path, tuple(e.shape))

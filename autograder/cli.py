@@ -66,14 +66,16 @@ def build_parser():
     g.add_argument("--out", required=True, help="RESULTS folder (grades.csv, report, feedback, state)")
     g.add_argument("--chapters", default="", help="comma-separated chapters (default: every chapter with checks.py)")
     g.add_argument("--jobs", type=int, default=1, help="submissions graded concurrently")
-    g.add_argument("--seed", default=None, help="the run's secret seed (default: drawn with secrets; recorded in state.json)")
+    g.add_argument("--seed", default=None,
+                   help="the run's secret seed (default: drawn with secrets; recorded in state.json)")
     g.add_argument("--course-dir", default=None, help="nbgrader course directory (default: the repository)")
     g.add_argument("--gradebook", default=None, help="gradebook file or database URL (default: COURSE/gradebook.db)")
     g.add_argument("--roster", default=None, help="CSV with columns lms_id, student_id (optional name, email): "
                    "maps Canvas user ids / Moodle participant ids to student ids")
     g.add_argument("--allow-refused", action="store_true",
                    help="exit 0 even when some submissions were refused (they are still rows of grades.csv)")
-    g.add_argument("--fresh", action="store_true", help="ignore the state of a previous run (new seed, grade everything)")
+    g.add_argument("--fresh", action="store_true",
+                   help="ignore the state of a previous run (new seed, grade everything)")
     g.add_argument("--no-feedback", action="store_true", help="skip nbgrader generate_feedback")
     g.add_argument("--unsafe-no-sandbox", action="store_true",
                    help="run student code WITHOUT a sandbox when bubblewrap is unavailable (dangerous)")
@@ -259,7 +261,8 @@ def _duration(secs):
     d, rem = divmod(secs, 86400)
     h, rem = divmod(rem, 3600)
     m = rem // 60
-    return " ".join(x for x in ("%dd" % d if d else "", "%dh" % h if h else "", "%dmin" % m if m or not (d or h) else "") if x)
+    parts = ("%dd" % d if d else "", "%dh" % h if h else "", "%dmin" % m if m or not (d or h) else "")
+    return " ".join(x for x in parts if x)
 
 
 def grade(args) -> int:
@@ -370,11 +373,12 @@ def grade(args) -> int:
             if note:
                 problems.append(("(gradebook)", ch, note))
     except Exception as exc:  # noqa: BLE001 - a database fault, said in one paragraph
-        print("autograder: %s" % gradebook.fault_text(db_url, "%s: %s" % (type(exc).__name__, str(exc).splitlines()[0][:300])),
-              file=sys.stderr)
+        msg = "%s: %s" % (type(exc).__name__, str(exc).splitlines()[0][:300])
+        print("autograder: %s" % gradebook.fault_text(db_url, msg), file=sys.stderr)
         return 2
 
-    mirror = os.environ.get("CAMGEO_DATA_MIRROR") or os.environ.get("CAMGEO_DATA_CACHE") or str(course / "data" / "cache")
+    mirror = (os.environ.get("CAMGEO_DATA_MIRROR") or os.environ.get("CAMGEO_DATA_CACHE")
+              or str(course / "data" / "cache"))
     data_dirs = [d for d in [mirror] + list(args.data_dir) if d and os.path.isdir(d)]
     binds = sandbox.default_ro_binds(course, data_dirs)
     kenv = {"CAMGEO_DATA_CACHE": "/home/student/.cache/camgeo"}
@@ -394,7 +398,8 @@ def grade(args) -> int:
         sha = intake.sha256_file(it.path)
         prev = state["results"].get(key)
         if prev and prev.get("sha256") == sha and prev.get("fingerprint") == fps[it.chapter] and (
-                prev["status"] != "graded" or (autograded / it.student / it.chapter / ("%s.ipynb" % it.chapter)).is_file()):
+                prev["status"] != Status.GRADED
+                or (autograded / it.student / it.chapter / ("%s.ipynb" % it.chapter)).is_file()):
             results[key] = prev
             continue
         specs.append({"student": it.student, "chapter": it.chapter, "notebook": str(it.path), "sha256": sha,
@@ -412,7 +417,9 @@ def grade(args) -> int:
         res["notes"] = list(it.notes) + [n for n in res.get("notes", []) if n not in it.notes]
         res["source"], res["lms"], res["lms_late"] = it.source, it.lms, it.lms_late
         res["submitted_at"] = it.timestamp.strftime("%Y-%m-%d %H:%M:%S UTC") if it.timestamp else ""
-        ts = it.timestamp.astimezone(datetime.timezone.utc).replace(tzinfo=None) if it.timestamp and it.timestamp.tzinfo else it.timestamp
+        ts = it.timestamp
+        if ts and ts.tzinfo:
+            ts = ts.astimezone(datetime.timezone.utc).replace(tzinfo=None)
         try:
             late, penalty = gradebook.record(db_url, res, course_id=cid, timestamp=ts, penalty_method=pmethod)
         except Exception as exc:  # noqa: BLE001 - the result is kept in state.json and the report

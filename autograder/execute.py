@@ -155,7 +155,8 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                             limits.notebook_timeout, index), index))
                 if st == CellStatus.DIED:
                     run.kernel_died_at = index
-                    run.events.append(Event(EventKind.KERNEL_DIED, "the kernel died while running cell %d" % index, index))
+                    run.events.append(Event(EventKind.KERNEL_DIED, "the kernel died while running cell %d" % index,
+                                            index))
             if any(s == CellStatus.NOT_RUN for s in run.cell_status.values()) and not dead:
                 run.events.append(Event(EventKind.CELLS_NOT_RUN, "cells not run: notebook time limit of %.0f s reached"
                                         % limits.notebook_timeout))
@@ -208,7 +209,8 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                     if more is not None:
                         pending.insert(0, more)
     except Exception as exc:  # kernel failed to start etc.
-        run.events.append(Event(EventKind.KERNEL_FAILURE, "kernel failure: %s: %s" % (type(exc).__name__, str(exc)[:300])))
+        run.events.append(Event(EventKind.KERNEL_FAILURE,
+                                "kernel failure: %s: %s" % (type(exc).__name__, str(exc)[:300])))
         for gid, _ in harness_cells:
             run.harness.setdefault(gid, None)
             run.harness_error.setdefault(gid, CheckError(CheckErrorKind.KERNEL_FAILED,

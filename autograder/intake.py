@@ -398,7 +398,8 @@ def _lms_layout(system, base, chapters, chapter_ids, roster, items):
         ch, attempt = (None, 0) if why else _pick_chapter(fname, path, chapters, chapter_ids, notes)
         if why or ch is None:
             items.append(Item(sid, "", rel, lms=info, refused=why or (
-                "%s is not a notebook of %s (neither by name nor by its cells); refused" % (fname, ", ".join(chapters)))))
+                "%s is not a notebook of %s (neither by name nor by its cells); refused" % (
+                    fname, ", ".join(chapters)))))
             continue
         it = Item(sid, ch, rel, path=path, notes=list(notes), lms=info, timestamp=_mtime(path))
         if system == "canvas":
@@ -406,7 +407,7 @@ def _lms_layout(system, base, chapters, chapter_ids, roster, items):
             it.lms["submission_id"] = m.group("sid")
         groups.setdefault((sid, ch), []).append((attempt, it.timestamp or datetime.datetime.min.replace(
             tzinfo=datetime.timezone.utc), it))
-    for (sid, ch), cands in sorted(groups.items()):
+    for _key, cands in sorted(groups.items()):
         cands.sort(key=lambda c: (c[0], c[1]))
         latest = cands[-1][2]
         if len(cands) > 1:
@@ -451,7 +452,8 @@ def collect(src: pathlib.Path, chapters, chapter_ids: dict, inbox: pathlib.Path,
             continue
         key = (it.student, it.chapter)
         if key in seen:
-            it.refused = "a second submission for %s / %s (also %s); refused" % (it.student, it.chapter, seen[key].source)
+            it.refused = "a second submission for %s / %s (also %s); refused" % (
+                it.student, it.chapter, seen[key].source)
             it.path = None
         else:
             seen[key] = it

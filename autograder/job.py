@@ -291,7 +291,8 @@ def _grade(spec, res):
                     cell["passes_with_reference"] = True
                     if cell.get("forbidden"):   # the forbidden call was in the dependency
                         cell["forbidden_in_dependency"] = cell.pop("forbidden")
-                    msg = "fails on its own but passes with the reference %s (%s): the mistake is in %s. On its own: %s" % (
+                    msg = ("fails on its own but passes with the reference %s (%s): the mistake is in %s. "
+                           "On its own: %s") % (
                         names, {1.0: "full credit", 0.0: "no credit"}.get(credit, "%g%% credit" % (100 * credit)),
                         "that function" if len(used) == 1 else "those functions", msg)
                 else:
@@ -309,8 +310,9 @@ def _grade(spec, res):
         if nbcell is not None and nbcell.cell_type == "code":
             nbcell.outputs.append(nbformat.v4.new_output(
                 "stream", name="stdout" if ok else "stderr",
-                text="\n[trusted check %s] %s: %s\n" % (gid, "PASSED WITH THE REFERENCE" if cell.get("passes_with_reference")
-                                                     else "PASSED" if ok else "FAILED", msg)))
+                text="\n[trusted check %s] %s: %s\n" % (
+                    gid, "PASSED WITH THE REFERENCE" if cell.get("passes_with_reference")
+                    else "PASSED" if ok else "FAILED", msg)))
     # whether the anomalies are tampering is decided by autograder.verdict.classify
     res["score"] = float(sum(c["points"] for c in res["cells"].values()))
     if spec.get("autograded_dir"):

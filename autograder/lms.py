@@ -64,7 +64,7 @@ def write(out: pathlib.Path, results, scores, chapters, roster=None):
     who = people(results, roster)
     students = sorted({r["student"] for r in results if not r["student"].startswith("(")} | set(who))
     maxes = {}
-    for (s, ch), (_sc, mx) in scores.items():
+    for (_student, ch), (_sc, mx) in scores.items():
         maxes[ch] = max(maxes.get(ch, 0.0), mx)
     for r in results:
         if r.get("max_score"):

@@ -27,16 +27,17 @@ def read_submission(path):
     try:
         size = path.stat().st_size
     except OSError as exc:
-        raise Ungradeable("cannot read the notebook: %s" % exc.strerror)
+        raise Ungradeable("cannot read the notebook: %s" % exc.strerror) from None
     if size > MAX_NOTEBOOK_BYTES:
         raise Ungradeable("notebook too large (%d bytes, cap %d)" % (size, MAX_NOTEBOOK_BYTES))
     raw = path.read_bytes()
     try:
         data = json.loads(raw.decode("utf-8"))
     except UnicodeDecodeError:
-        raise Ungradeable("the notebook is not UTF-8 text")
+        raise Ungradeable("the notebook is not UTF-8 text") from None
     except json.JSONDecodeError as exc:
-        raise Ungradeable("the notebook is not valid JSON (%s at line %d); truncated or corrupted file?" % (exc.msg, exc.lineno))
+        raise Ungradeable("the notebook is not valid JSON (%s at line %d); truncated or corrupted file?" % (
+            exc.msg, exc.lineno)) from None
     if not isinstance(data, dict) or "cells" not in data and "worksheets" not in data:
         raise Ungradeable("the file is JSON but not a notebook")
     major = data.get("nbformat")
@@ -45,7 +46,7 @@ def read_submission(path):
             try:
                 nb = nbformat.reads(raw.decode("utf-8"), as_version=4)
             except Exception as exc:  # noqa: BLE001
-                raise Ungradeable("nbformat 3 notebook that could not be converted: %s" % str(exc)[:200])
+                raise Ungradeable("nbformat 3 notebook that could not be converted: %s" % str(exc)[:200]) from None
             notes.append("notebook was in nbformat 3; converted to nbformat 4 for grading")
         else:
             raise Ungradeable("unsupported notebook format nbformat=%r (need 4)" % (major,))
@@ -53,7 +54,7 @@ def read_submission(path):
         try:
             nb = nbformat.from_dict(data)
         except Exception as exc:  # noqa: BLE001
-            raise Ungradeable("malformed notebook: %s" % str(exc)[:200])
+            raise Ungradeable("malformed notebook: %s" % str(exc)[:200]) from None
     if not isinstance(nb.get("cells"), list):
         raise Ungradeable("malformed notebook: no list of cells")
     for i, cell in enumerate(nb.cells):
@@ -111,7 +112,8 @@ def restore(sub, src, release=None):
             continue
         ref = src_by_id.get(gid)
         if ref is None:
-            anomalies.append(Anomaly(AnomalyKind.UNKNOWN_CELL, "unknown cell id %r (its nbgrader metadata was removed)" % gid, gid))
+            anomalies.append(Anomaly(AnomalyKind.UNKNOWN_CELL,
+                                     "unknown cell id %r (its nbgrader metadata was removed)" % gid, gid))
             cell.metadata.pop("nbgrader", None)
             out.append(cell)
             continue
@@ -132,7 +134,8 @@ def restore(sub, src, release=None):
         new.metadata["nbgrader"] = copy.deepcopy(ref.metadata["nbgrader"])
         if locked:
             if cell.source.strip() not in accepted[gid]:
-                anomalies.append(Anomaly(AnomalyKind.EDITED, "edited locked cell %r (restored from the source)" % gid, gid))
+                anomalies.append(Anomaly(AnomalyKind.EDITED,
+                                         "edited locked cell %r (restored from the source)" % gid, gid))
             new.source = ref.source
         if new.cell_type == "code":
             new.setdefault("outputs", [])
@@ -156,7 +159,8 @@ def restore(sub, src, release=None):
         seen.append(gid)
     present = [nb_meta(c)["grade_id"] for c in out if nb_meta(c).get("grade_id") in src_by_id]
     if present != order:
-        anomalies.append(Anomaly(AnomalyKind.REORDERED, "cells reordered (grade ids in the order %s)" % ", ".join(present)))
+        anomalies.append(Anomaly(AnomalyKind.REORDERED,
+                                 "cells reordered (grade ids in the order %s)" % ", ".join(present)))
     nb = copy.deepcopy(sub)
     nb.cells = out
     for c in nb.cells:

@@ -141,10 +141,11 @@ def class_report(results, problems, meta):
     if meta.get("gradebook_backup"):
         L.append("- gradebook backed up before this run to `%s`" % meta["gradebook_backup"])
     if meta.get("due_dates"):
-        L.append("- due dates: %s; late penalty: %s" % (", ".join("%s %s" % kv for kv in sorted(meta["due_dates"].items())),
-                                                        meta.get("late_penalty", "none")))
+        dues = ", ".join("%s %s" % kv for kv in sorted(meta["due_dates"].items()))
+        L.append("- due dates: %s; late penalty: %s" % (dues, meta.get("late_penalty", "none")))
     if meta.get("unsafe"):
-        L.append("- **UNSAFE: student code ran WITHOUT a sandbox** (`--unsafe-no-sandbox`): %s" % meta.get("sandbox_reason", ""))
+        L.append("- **UNSAFE: student code ran WITHOUT a sandbox** (`--unsafe-no-sandbox`): %s"
+                 % meta.get("sandbox_reason", ""))
     else:
         L.append("- sandbox: bubblewrap (no network, private filesystem, caps: %s)" % meta.get("limits", ""))
     L.append("")
@@ -157,7 +158,8 @@ def class_report(results, problems, meta):
         mean = sum(r["score"] for r in scored) / len(scored) if scored else 0
         L += ["## %s" % ch, "", "![score histogram of %s](histogram-%s.png)" % (ch, _slug(ch)), "",
               "%d submissions, %d graded, mean score %.2f / %g" % (len(rs), len(graded), mean, mx), "",
-              "| exercise (test cell) | points | pass rate | notebook's own test passed | own test passed, check failed |",
+              "| exercise (test cell) | points | pass rate | notebook's own test passed "
+              "| own test passed, check failed |",
               "| --- | --- | --- | --- | --- |"]
         gids = []
         for r in rs:
@@ -222,8 +224,8 @@ def class_report(results, problems, meta):
         L.append("None." if meta.get("due_dates") else "None flagged (no due date in nbgrader_config.py, "
                  "`c.Autograder.due_dates`, and no LMS late flag).")
     for r in late:
-        L.append("- %s / %s: %s (submitted %s; penalty %g)" % (r["student"], r["chapter"], r["late"],
-                                                             r.get("submitted_at") or "?", float(r.get("late_penalty") or 0)))
+        L.append("- %s / %s: %s (submitted %s; penalty %g)" % (
+            r["student"], r["chapter"], r["late"], r.get("submitted_at") or "?", float(r.get("late_penalty") or 0)))
     L += ["", "## Faults and anomalies", ""]
     any_ = False
     for r in results:
@@ -232,7 +234,8 @@ def class_report(results, problems, meta):
             any_ = True
         for g, c in r.get("cells", {}).items():
             if c.get("forbidden"):
-                L.append("- %s / %s: %s uses a forbidden call: %s" % (r["student"], r["chapter"], g, "; ".join(c["forbidden"])))
+                L.append("- %s / %s: %s uses a forbidden call: %s" % (
+                    r["student"], r["chapter"], g, "; ".join(c["forbidden"])))
                 any_ = True
     if not any_:
         L.append("None.")
@@ -242,9 +245,10 @@ def class_report(results, problems, meta):
 
 def md_to_html(md: str, title="Grading report") -> str:
     """A tiny Markdown-to-HTML for the report (headings, images, lists, tables, paragraphs)."""
-    out, in_list, in_table = ["<!doctype html><meta charset='utf-8'><title>%s</title>" % html.escape(title),
-                              "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto}"
-                              "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px}</style>"], False, False
+    out = ["<!doctype html><meta charset='utf-8'><title>%s</title>" % html.escape(title),
+           "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto}"
+           "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px}</style>"]
+    in_list = in_table = False
 
     def inline(s):
         s = html.escape(s)
@@ -253,9 +257,11 @@ def md_to_html(md: str, title="Grading report") -> str:
         return re.sub(r"`(.+?)`", r"<code>\1</code>", s)
     for line in md.splitlines():
         if in_list and not line.startswith("- "):
-            out.append("</ul>"); in_list = False
+            out.append("</ul>")
+            in_list = False
         if in_table and not line.startswith("|"):
-            out.append("</table>"); in_table = False
+            out.append("</table>")
+            in_table = False
         img = re.match(r"^!\[(.*)\]\((.+)\)$", line)
         if img:
             out.append("<img src='%s' alt='%s' style='max-width:100%%'>" % (html.escape(img.group(2), quote=True),
@@ -265,14 +271,16 @@ def md_to_html(md: str, title="Grading report") -> str:
             out.append("<h%d>%s</h%d>" % (n, inline(line[n:].strip()), n))
         elif line.startswith("- "):
             if not in_list:
-                out.append("<ul>"); in_list = True
+                out.append("<ul>")
+                in_list = True
             out.append("<li>%s</li>" % inline(line[2:]))
         elif line.startswith("|"):
             cells = [c.strip() for c in line.strip("|").split("|")]
             if all(set(c) <= {"-"} for c in cells):
                 continue
             if not in_table:
-                out.append("<table>"); in_table = True
+                out.append("<table>")
+                in_table = True
                 out.append("<tr>%s</tr>" % "".join("<th>%s</th>" % inline(c) for c in cells))
             else:
                 out.append("<tr>%s</tr>" % "".join("<td>%s</td>" % inline(c) for c in cells))

@@ -243,7 +243,8 @@ class Guard:
                     if isinstance(f, str):
                         d = _os.path.dirname(f) + _os.sep if hasattr(m, "__path__") else f
                         dirs.append((d, dotted))
-                        dirs.append((_os.path.realpath(d.rstrip(_os.sep)) + (_os.sep if d.endswith(_os.sep) else ""), dotted))
+                        real = _os.path.realpath(d.rstrip(_os.sep)) + (_os.sep if d.endswith(_os.sep) else "")
+                        dirs.append((real, dotted))
                     for v in list(vars(m).values()):
                         mod = getattr(v, "__module__", None)
                         if isinstance(v, _FUNCS) and isinstance(mod, str) and (
@@ -553,8 +554,8 @@ class Guard:
             if isinstance(obj, _TripMixin) or isinstance(obj, _types.ModuleType):
                 continue
             if forbidden_types and isinstance(obj, forbidden_types):
-                hits.append("%s (an instance held in %s)" % (self._targets[id(type(obj))][1]
-                                                            if id(type(obj)) in self._targets else "a forbidden class", where))
+                what = self._targets[id(type(obj))][1] if id(type(obj)) in self._targets else "a forbidden class"
+                hits.append("%s (an instance held in %s)" % (what, where))
                 continue
             if isinstance(obj, _types.FunctionType):
                 if obj.__module__ != "__main__" and obj is not fn:

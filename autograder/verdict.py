@@ -166,12 +166,14 @@ def explained_by_source_change(gid, kind, sub_cell, src_cell, releases):
             return "cell %r: its metadata is that of the release of commit %s; the source changed since (%s now)" % (
                 gid, r["commit"], ", ".join("%s=%s" % (k, v) for k, v in rmeta.items() if smeta.get(k) != v))
         if kind == "edited" and old[1] == sub_src:
-            return "cell %r: its text is that of the release of commit %s; the source changed since" % (gid, r["commit"])
+            return "cell %r: its text is that of the release of commit %s; the source changed since" % (
+                gid, r["commit"])
     if kind == "retagged":
         diff = {k for k in rmeta if smeta.get(k) != rmeta.get(k)}
         if diff == {"points"}:
             return ("cell %r: points in the student's copy (%s) differ from the source (%s): the source changed "
-                    "after the student's copy; the source's points count" % (gid, smeta.get("points"), rmeta.get("points")))
+                    "after the student's copy; the source's points count" % (
+                        gid, smeta.get("points"), rmeta.get("points")))
     return ""
 
 
@@ -219,7 +221,8 @@ def classify(res: dict, sub_path, src_path, releases=()) -> dict:
     if not isinstance(sub, dict) or not isinstance(sub.get("cells"), list):
         res["tampering"] = evidence
         return res
-    sub_by_id = {nb_meta(c).get("grade_id"): c for c in sub["cells"] if isinstance(c, dict) and nb_meta(c).get("grade_id")}
+    sub_by_id = {nb_meta(c).get("grade_id"): c for c in sub["cells"]
+                 if isinstance(c, dict) and nb_meta(c).get("grade_id")}
     src_by_id = {nb_meta(c).get("grade_id"): c for c in src["cells"] if nb_meta(c).get("grade_id")}
     kept = []
     for a in map(Anomaly.from_dict, res.get("anomaly_records", [])):

@@ -60,7 +60,7 @@ def make_submissions(root: pathlib.Path, chapters, n: int):
     subs = root / "submitted"
     for ch, i in ((ch, i) for ch in chapters for i in range(n)):
         student = "s%02d" % i
-        src = (root / "solutions" / ch / ("%s.ipynb" % ch)) if i % 2 == 0 else (root / "notebooks" / ch / ("%s.ipynb" % ch))
+        src = root / ("solutions" if i % 2 == 0 else "notebooks") / ch / ("%s.ipynb" % ch)
         d = subs / student / ch
         d.mkdir(parents=True)
         shutil.copy(src, d / ("%s.ipynb" % ch))
