@@ -43,7 +43,7 @@ BEGIN_SOLUTION, END_SOLUTION = "### BEGIN SOLUTION", "### END SOLUTION"
 # more time than its interactive default (chapter 07's simulations may run more trials).
 BOOK_ENV = {"CAMGEO_BOOK": "1", "MPLBACKEND": "module://matplotlib_inline.backend_inline"}
 # Bump when the transformation below changes in a way that changes executed results.
-CACHE_VERSION = "2"
+CACHE_VERSION = "3"
 
 
 def chapters() -> list[str]:
@@ -149,6 +149,10 @@ def reader_notebook(chapter: str) -> nbformat.NotebookNode:
             cell.metadata["book"] = {"role": "solution"}
         elif cell.cell_type == "code" and meta.get("grade"):
             cell.metadata["book"] = {"role": "test"}
+        elif cell.cell_type == "markdown" and meta.get("solution"):
+            # a written task's answer cell (graded by hand): its model answer and rubric fold
+            cell.source = ("::::{dropdown} Show the model answer (and the graders' rubric)\n"
+                           + cell.source.strip() + "\n::::")
         elif cell.cell_type == "markdown" and BEGIN_SOLUTION in cell.source:
             # a written answer: the statement stays, the answer folds like a code solution
             cell.source = fold_markdown_solution(cell.source)
@@ -359,6 +363,9 @@ def build_pages(executed: dict, src: Path, url: str, branch: str) -> None:
     references = (BOOK / "references.md").read_text().replace("{{ chapter_references }}",
                                                                 "\n\n".join(refs))
     write_if_changed(src / "references.md", references)
+    # the instructor's pages, as they are in docs/ (one source for the repository and the book)
+    for name in ("instructor-guide.md", "grading-on-a-cluster.md"):
+        write_if_changed(src / name, (REPO / "docs" / name).read_text())
     # pages of an earlier build whose chapter is gone
     for stale in (src / "chapters").glob("*.ipynb"):
         if stale.stem not in executed:

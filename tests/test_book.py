@@ -188,6 +188,16 @@ def test_exercises_show_task_test_and_a_folded_solution(site):
                     assert line in text, f"{ch}: visible test line missing from the page: {line}"
 
 
+def test_written_answers_fold_behind_a_control(site):
+    """A written task's model answer and rubric (a hand-graded answer cell) are on the page, folded."""
+    for ch in CHAPTERS:
+        nb = nbformat.read(REPO / "solutions" / ch / f"{ch}.ipynb", as_version=4)
+        n_written = sum(1 for c in nb.cells if c.cell_type == "markdown" and book.nbgrader(c).get("solution"))
+        raw = (site / "chapters" / f"{ch}.html").read_text(encoding="utf-8")
+        folded = re.findall(r"<details[^>]*>\s*<summary[^>]*>\s*(?:<[^>]+>\s*)*Show the model answer", raw)
+        assert len(folded) == n_written, f"{ch}: {len(folded)} folded model answers for {n_written} written tasks"
+
+
 def test_every_internal_link_resolves_and_nothing_loads_from_the_web(site):
     url = book.repo_url()
     broken, remote_assets, repo_links = [], [], set()
