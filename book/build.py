@@ -149,13 +149,14 @@ def reader_notebook(chapter: str) -> nbformat.NotebookNode:
             cell.metadata["book"] = {"role": "solution"}
         elif cell.cell_type == "code" and meta.get("grade"):
             cell.metadata["book"] = {"role": "test"}
-        elif cell.cell_type == "markdown" and meta.get("solution"):
-            # a written task's answer cell (graded by hand): its model answer and rubric fold
-            cell.source = ("::::{dropdown} Show the model answer (and the graders' rubric)\n"
-                           + cell.source.strip() + "\n::::")
         elif cell.cell_type == "markdown" and BEGIN_SOLUTION in cell.source:
             # a written answer: the statement stays, the answer folds like a code solution
             cell.source = fold_markdown_solution(cell.source)
+        elif cell.cell_type == "markdown" and meta.get("solution"):
+            # a written task's answer cell without markers (nbgrader releases none of it): its model
+            # answer and rubric fold whole
+            cell.source = ("::::{dropdown} Show the model answer (and the graders' rubric)\n"
+                           + cell.source.strip() + "\n::::")
         cells.append(cell)
     nb.cells = cells
     return nb

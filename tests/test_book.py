@@ -194,8 +194,10 @@ def test_written_answers_fold_behind_a_control(site):
         nb = nbformat.read(REPO / "solutions" / ch / f"{ch}.ipynb", as_version=4)
         n_written = sum(1 for c in nb.cells if c.cell_type == "markdown" and book.nbgrader(c).get("solution"))
         raw = (site / "chapters" / f"{ch}.html").read_text(encoding="utf-8")
-        folded = re.findall(r"<details[^>]*>\s*<summary[^>]*>\s*(?:<[^>]+>\s*)*Show the model answer", raw)
-        assert len(folded) == n_written, f"{ch}: {len(folded)} folded model answers for {n_written} written tasks"
+        # sphinx-design's dropdowns (the code solutions fold through MyST-NB's hide-input instead)
+        folded = re.findall(r"<details class=\"[^\"]*sd-dropdown[^\"]*\"[^>]*>\s*<summary[^>]*>\s*(?:<[^>]+>\s*)*"
+                            r"Show (?:the model answer|solution)", raw)
+        assert len(folded) == n_written, f"{ch}: {len(folded)} folded answers for {n_written} written tasks"
 
 
 def test_every_internal_link_resolves_and_nothing_loads_from_the_web(site):
