@@ -194,15 +194,23 @@ def cache_key(nb: nbformat.NotebookNode) -> str:
 
 def execute_one(chapter: str, nb_json: str, out_path: str, timeout: int) -> float:
     """Run one notebook in its chapter folder (in a worker process); write it executed."""
+    import tempfile
+
+    from jupyter_client import KernelManager
     from nbclient import NotebookClient
 
     os.environ.update(BOOK_ENV)
     nb = nbformat.reads(nb_json, as_version=4)
     folder = REPO / "solutions" / chapter
-    client = NotebookClient(nb, timeout=timeout, kernel_name="python3", allow_errors=False,
-                            resources={"metadata": {"path": str(folder if folder.is_dir() else REPO)}})
-    start = time.perf_counter()
-    client.execute()
+    # Two kernels started at once by two processes can draw the same free TCP ports and then talk
+    # to each other's client, which waits for a reply that never comes (seen as a rare hang). IPC
+    # sockets in a private folder cannot collide.
+    with tempfile.TemporaryDirectory(prefix="book-kernel-") as sockets:
+        km = KernelManager(kernel_name="python3", transport="ipc", ip=str(Path(sockets) / "kernel"))
+        client = NotebookClient(nb, km=km, timeout=timeout, kernel_name="python3", allow_errors=False,
+                                resources={"metadata": {"path": str(folder if folder.is_dir() else REPO)}})
+        start = time.perf_counter()
+        client.execute()
     tmp = Path(out_path + ".tmp")
     nbformat.write(nb, tmp)
     tmp.replace(out_path)
