@@ -271,6 +271,15 @@ def test_lab_is_the_make_lab_command(lab):
 
 
 def test_lab_chapter_00_runs_all_without_errors(page, lab):
+    # chapter 00's quick checks are answer cells: a student answers them, then runs everything
+    answers = {book.nbgrader(c).get("grade_id"): book.drop_marker_lines(c.source)
+               for c in notebook_cells("00_conventions", "solutions") if book.nbgrader(c).get("solution")}
+    copy = lab["root"] / "notebooks" / "00_conventions" / "00_conventions.ipynb"
+    nb = nbformat.read(copy, as_version=4)
+    for c in nb.cells:
+        if c.cell_type == "code" and book.nbgrader(c).get("grade_id") in answers:
+            c.source = answers[book.nbgrader(c)["grade_id"]]
+    nbformat.write(nb, copy)
     open_notebook(page, lab, "00_conventions/00_conventions.ipynb")
     page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
     page.locator(".lm-Menu-itemLabel", has_text=re.compile(r"^Run All Cells$")).click()
