@@ -8,6 +8,7 @@ lets the first build and the others reuse the result (then a cached rebuild of a
 from __future__ import annotations
 
 import fcntl
+import importlib.util
 import os
 import subprocess
 import sys
@@ -18,6 +19,21 @@ REPO = Path(__file__).resolve().parent.parent
 BOOK_OUT = REPO / "build" / "book"
 HTML = BOOK_OUT / "html"
 _built: dict = {}
+
+
+def book_script():
+    """book/build.py as a module, loaded from its path under its own name.
+
+    A plain ``import build`` is ambiguous in this suite: tests/corpus/build.py (the adversarial
+    corpus) is on sys.path too, and whichever module a worker imports first wins.
+    """
+    name = "camgeo_book_build"
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, REPO / "book" / "build.py")
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        spec.loader.exec_module(module)
+    return sys.modules[name]
 
 
 def rebuild_book(timeout: int = 900) -> tuple[float, str]:

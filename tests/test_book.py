@@ -16,11 +16,10 @@ from urllib.parse import unquote, urlsplit
 import nbformat
 import pytest
 
-from book_build import REPO, build_book, rebuild_book
+from book_build import REPO, book_script, build_book, rebuild_book
 from conftest import chapters
 
-sys.path.insert(0, str(REPO / "book"))
-import build as book  # noqa: E402  (book/build.py)
+book = book_script()  # book/build.py
 
 CHAPTERS = chapters()
 

@@ -27,7 +27,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from book_build import REPO, build_book
+from book_build import REPO, book_script, build_book
 from conftest import chapters
 
 playwright_api = pytest.importorskip(
@@ -40,8 +40,7 @@ if not CHROMIUM:
 pytestmark = pytest.mark.xdist_group("browser")
 ARTIFACTS = REPO / "build" / "test-artifacts" / "browser"
 CHAPTERS = chapters()
-sys.path.insert(0, str(REPO / "book"))
-import build as book  # noqa: E402  (book/build.py)
+book = book_script()  # book/build.py
 
 # Console messages that are not faults of the page: Chromium's own notes about file:// pages.
 BENIGN_CONSOLE = re.compile(r"favicon|DevTools|Autofocus processing")
