@@ -1,4 +1,14 @@
-"""``python -m autograder grade SUBMISSIONS --out RESULTS [--chapters ...] [--jobs N]``."""
+"""``python -m autograder grade SUBMISSIONS --out RESULTS [--chapters ...] [--jobs N]``.
+
+A grading run is three stages, each with one job:
+
+* :func:`plan`: the configuration (:mod:`autograder.config`) and the course, checks of the
+  set-up (chapters, references, sandbox, gradebook), and the submissions: a :class:`Plan` of the
+  tasks to grade now, the results reused from the previous run and the submissions refused;
+* :func:`run`: the tasks graded in worker processes (or on Dask), ``done(result)`` for each;
+  here :func:`record` (gradebook and ``state.json``);
+* :func:`finish`: feedback, report, LMS grade files, the closing summary and the exit status.
+"""
 from __future__ import annotations
 
 import sys
@@ -9,7 +19,9 @@ sys.modules.setdefault("rfc3987_syntax", None)
 
 import argparse
 import concurrent.futures as cf
+import dataclasses
 import datetime
+import functools
 import hashlib
 import json
 import multiprocessing as mp
@@ -21,10 +33,14 @@ import signal
 import subprocess
 import time
 
-from . import gradebook, intake, job, lms, reference, report, sandbox, verdict
+from . import config, gradebook, intake, job, lms, reference, report, sandbox, verdict
 from .records import Event, EventKind, Status, add_event
 
 STATE_VERSION = 1
+
+
+class SetupError(Exception):
+    """A usage or set-up error found before any student code runs (exit status 2)."""
 
 
 def _chapter_fingerprint(sdir: pathlib.Path, ch: str) -> str:
@@ -57,19 +73,29 @@ def _init_worker(q):
     job.set_slot(q.get())
 
 
+# ------------------------------------------------------------ command line
+# flags that override a c.Autograder setting of nbgrader_config.py when given (None: not given)
+OVERRIDING_FLAGS = ("jobs", "cell_timeout", "notebook_timeout", "check_timeout", "memory_mb", "cpu_seconds",
+                    "dependency_credit", "similarity_threshold")
+
+
 def build_parser():
-    p = argparse.ArgumentParser(prog="python -m autograder", description=__doc__)
+    p = argparse.ArgumentParser(prog="python -m autograder", description=__doc__.split("\n")[0],
+                                epilog="Settings not given as flags come from c.Autograder in the course's "
+                                       "nbgrader_config.py (README, section Configuration).")
     sub = p.add_subparsers(dest="cmd", required=True)
     g = sub.add_parser("grade", help="grade a class")
     g.add_argument("submissions", help="folder SUBMISSIONS/<student>/<chapter>/<chapter>.ipynb, or an LMS "
                    "download (Canvas, Moodle; folder or zip)")
     g.add_argument("--out", required=True, help="RESULTS folder (grades.csv, report, feedback, state)")
     g.add_argument("--chapters", default="", help="comma-separated chapters (default: every chapter with checks.py)")
-    g.add_argument("--jobs", type=int, default=1, help="submissions graded concurrently")
+    g.add_argument("--jobs", type=int, default=None, help="submissions graded concurrently (c.Autograder.jobs, 1)")
     g.add_argument("--seed", default=None,
                    help="the run's secret seed (default: drawn with secrets; recorded in state.json)")
-    g.add_argument("--course-dir", default=None, help="nbgrader course directory (default: the repository)")
-    g.add_argument("--gradebook", default=None, help="gradebook file or database URL (default: COURSE/gradebook.db)")
+    g.add_argument("--course-dir", default=None, help="nbgrader course directory, where nbgrader_config.py is "
+                   "(default: the working folder if it has one, else the repository)")
+    g.add_argument("--gradebook", default=None, help="gradebook file or database URL (default: the course's "
+                   "CourseDirectory.db_url, COURSE/gradebook.db)")
     g.add_argument("--roster", default=None, help="CSV with columns lms_id, student_id (optional name, email): "
                    "maps Canvas user ids / Moodle participant ids to student ids")
     g.add_argument("--allow-refused", action="store_true",
@@ -79,25 +105,29 @@ def build_parser():
     g.add_argument("--no-feedback", action="store_true", help="skip nbgrader generate_feedback")
     g.add_argument("--unsafe-no-sandbox", action="store_true",
                    help="run student code WITHOUT a sandbox when bubblewrap is unavailable (dangerous)")
-    g.add_argument("--data-dir", action="append", default=[], help="extra read-only course data folder for the kernel")
-    g.add_argument("--cell-timeout", type=float, default=None)
-    g.add_argument("--notebook-timeout", type=float, default=None)
-    g.add_argument("--check-timeout", type=float, default=None)
-    g.add_argument("--memory-mb", type=int, default=None)
-    g.add_argument("--cpu-seconds", type=int, default=None)
+    g.add_argument("--data-dir", action="append", default=[],
+                   help="extra read-only course data folder for the kernel (adds to c.Autograder.data_dirs)")
+    g.add_argument("--cell-timeout", type=float, default=None, help="c.Autograder.cell_timeout (60 s)")
+    g.add_argument("--notebook-timeout", type=float, default=None, help="c.Autograder.notebook_timeout (300 s)")
+    g.add_argument("--check-timeout", type=float, default=None, help="c.Autograder.check_timeout (30 s)")
+    g.add_argument("--memory-mb", type=int, default=None, help="c.Autograder.memory_mb (4096)")
+    g.add_argument("--cpu-seconds", type=int, default=None, help="c.Autograder.cpu_seconds (300)")
     g.add_argument("--quiet", action="store_true", help="no progress bar")
     g.add_argument("--scheduler", default=None,
                    help="grade on an existing Dask cluster at this address (tcp://HOST:PORT)")
     g.add_argument("--cluster", choices=("local",), default=None,
                    help="grade on a local Dask cluster of --jobs workers")
-    g.add_argument("--dependency-credit", default="full",
+    g.add_argument("--dependency-credit", default=None,
                    help="credit of an exercise that fails on its own but passes with the reference of the earlier "
-                        "exercise functions it calls: full, partial (half), none, or a fraction (default full)")
-    g.add_argument("--similarity-threshold", type=float, default=0.5,
+                        "exercise functions it calls: full, partial (half), none, or a fraction "
+                        "(c.Autograder.dependency_credit, default full)")
+    g.add_argument("--similarity-threshold", type=float, default=None,
                    help="report pairs of submissions (and submissions and the reference) whose answer cells are "
-                        "at least this similar, 0..1 (default 0.5; 0 turns the similarity report off)")
-    g.add_argument("--no-proxies", action="store_true",
-                   help="judge every exercise only as submitted (no reference proxies for earlier exercises)")
+                        "at least this similar, 0..1 (c.Autograder.similarity_threshold, default 0.5; 0 turns "
+                        "the similarity report off)")
+    g.add_argument("--no-proxies", action="store_true", default=None,
+                   help="judge every exercise only as submitted (no reference proxies for earlier exercises; "
+                        "c.Autograder.proxies = False)")
     e = sub.add_parser("export", help="after manual grading: refresh feedback and the LMS grade files in RESULTS")
     e.add_argument("--out", required=True, help="the RESULTS folder of a grading run")
     e.add_argument("--course-dir", default=None)
@@ -109,47 +139,35 @@ def build_parser():
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
-    if args.cmd == "export":
-        return export(args)
-    return grade(args)
-
-
-def course_config(course: pathlib.Path):
-    """The course's nbgrader_config.py as a traitlets Config (empty when it does not load)."""
+    _put_environment_on_path()
     try:
-        from traitlets.config.loader import PyFileConfigLoader
-        return PyFileConfigLoader("nbgrader_config.py", path=str(course)).load_config()
-    except Exception:  # noqa: BLE001
-        from traitlets.config import Config
-        return Config()
+        return export(args) if args.cmd == "export" else grade(args)
+    except SetupError as exc:
+        print("autograder: %s" % exc, file=sys.stderr)
+        return 2
 
 
-def course_id_of(course: pathlib.Path) -> str:
-    cid = course_config(course).get("CourseDirectory", {}).get("course_id", "default_course")
-    return cid if isinstance(cid, str) and cid else "default_course"
+def _put_environment_on_path():
+    # nbgrader's gradebook runs the alembic script of this environment
+    bindir = os.path.dirname(sys.executable)
+    if bindir not in os.environ.get("PATH", "").split(os.pathsep):
+        os.environ["PATH"] = bindir + os.pathsep + os.environ.get("PATH", "")
 
 
-def due_dates(course: pathlib.Path) -> dict:
-    """{chapter: naive UTC datetime} from ``c.Autograder.due_dates`` in nbgrader_config.py."""
-    from nbgrader.utils import parse_utc
-    raw = course_config(course).get("Autograder", {}).get("due_dates", {}) or {}
-    out = {}
-    for ch, when in dict(raw).items():
-        out[ch] = parse_utc(when)
+def flag_overrides(args) -> dict:
+    """The c.Autograder settings the command line gives (flags not given are absent)."""
+    out = {name: getattr(args, name) for name in OVERRIDING_FLAGS if getattr(args, name, None) is not None}
+    if getattr(args, "no_proxies", None):
+        out["proxies"] = False
     return out
 
 
-def penalty_method(course: pathlib.Path) -> str:
-    m = course_config(course).get("LateSubmissionPlugin", {}).get("penalty_method", "none")
-    return m if m in ("none", "zero") else "none"
-
-
-def _course(args):
-    if args.course_dir:
-        return pathlib.Path(args.course_dir).resolve()
-    if (pathlib.Path.cwd() / "solutions").is_dir() and (pathlib.Path.cwd() / "nbgrader_config.py").is_file():
-        return pathlib.Path.cwd().resolve()
-    return reference.ROOT
+def load_configuration(args) -> tuple[config.Course, config.Autograder]:
+    """The course and the grader's settings: nbgrader_config.py read once, the flags given on top."""
+    try:
+        return config.load(args.course_dir, flag_overrides(args))
+    except config.ConfigError as exc:
+        raise SetupError(str(exc)) from None
 
 
 # ------------------------------------------------------------ Ctrl-C: nothing left behind
@@ -265,18 +283,86 @@ def _duration(secs):
     return " ".join(x for x in parts if x)
 
 
-def grade(args) -> int:
-    # nbgrader's gradebook runs the alembic script of this environment
-    bindir = os.path.dirname(sys.executable)
-    if bindir not in os.environ.get("PATH", "").split(os.pathsep):
-        os.environ["PATH"] = bindir + os.pathsep + os.environ.get("PATH", "")
-    t_start = time.monotonic()
+# ------------------------------------------------------------ stage 1: plan
+@dataclasses.dataclass
+class Plan:
+    """What a grading run does, decided before any student code runs."""
+
+    args: argparse.Namespace
+    course: config.Course
+    settings: config.Autograder
+    out: pathlib.Path
+    chapters: list
+    db_url: str
+    backup: str | None
+    unsafe: bool                 # grading without a sandbox (--unsafe-no-sandbox)
+    sandbox_reason: str
+    roster: dict | None
+    state: dict                  # state.json: the seed and every result recorded so far
+    layout: str = ""
+    items: dict = dataclasses.field(default_factory=dict)     # "student/chapter" -> accepted intake.Item
+    refused: list = dataclasses.field(default_factory=list)   # intake.Items not graded, with the reason
+    tasks: list = dataclasses.field(default_factory=list)     # job.grade_one specs: what is graded now
+    results: dict = dataclasses.field(default_factory=dict)   # "student/chapter" -> result (reused or new)
+    reused: int = 0
+    problems: list = dataclasses.field(default_factory=list)  # (who, chapter, text) for the report
+    binds: list = dataclasses.field(default_factory=list)     # read-only binds of every kernel
+    kernel_env: dict = dataclasses.field(default_factory=dict)
+    fingerprints: dict = dataclasses.field(default_factory=dict)
+    releases: dict = dataclasses.field(default_factory=dict)  # chapter -> earlier committed releases
+    due_dates: dict = dataclasses.field(default_factory=dict)  # chapter -> naive UTC datetime
+    started: float = dataclasses.field(default_factory=time.monotonic)
+
+    @property
+    def state_path(self) -> pathlib.Path:
+        return self.out / "state.json"
+
+    def source_notebook(self, chapter) -> pathlib.Path:
+        return self.course.solutions / chapter / ("%s.ipynb" % chapter)
+
+
+def plan(args) -> Plan:
+    """Resolve the configuration and the course, check the set-up, and decide what to grade."""
+    course, settings = load_configuration(args)
     out = pathlib.Path(args.out).resolve()
     out.mkdir(parents=True, exist_ok=True)
-    course = _course(args)
-    sdir, rdir = course / "solutions", course / "notebooks"
-    if args.chapters:
-        chapters = [c.strip() for c in args.chapters.split(",") if c.strip()]
+    chapters = select_chapters(course.solutions, args.chapters)
+    check_references(course.solutions, chapters)
+    unsafe, why = check_sandbox(settings, args.unsafe_no_sandbox, out)
+    roster = read_roster(args.roster)
+    db_url, backup = open_gradebook(course, args.gradebook)
+    p = Plan(args=args, course=course, settings=settings, out=out, chapters=chapters, db_url=db_url,
+             backup=backup, unsafe=unsafe, sandbox_reason=why, roster=roster,
+             state=resume_state(out / "state.json", args.fresh, args.seed))
+    collect_submissions(p, args.submissions)
+    p.due_dates = {ch: datetime_utc(when) for ch, when in settings.due_dates.items()}
+    register_chapters(p)
+    p.binds, p.kernel_env = kernel_setup(course, settings, args.data_dir, out, unsafe, p.problems)
+    release = course.release.relative_to(course.root) if course.release.is_relative_to(course.root) else None
+    for ch in chapters:
+        p.fingerprints[ch] = _chapter_fingerprint(course.solutions, ch)
+        p.releases[ch] = verdict.earlier_releases(course.root, ch, release=str(release)) if release else []
+    for key, it in p.items.items():
+        sha = intake.sha256_file(it.path)
+        prev = reusable(p, key, it, sha)
+        if prev:
+            p.results[key] = prev
+        else:
+            p.tasks.append(task_spec(p, it, sha))
+    p.reused = len(p.results)
+    return p
+
+
+def datetime_utc(when):
+    """A due date of nbgrader's format as a naive UTC datetime (nbgrader's own parser)."""
+    from nbgrader.utils import parse_utc
+    return parse_utc(when)
+
+
+def select_chapters(sdir: pathlib.Path, wanted: str) -> list:
+    """--chapters, or every chapter of the source directory with a notebook and checks.py."""
+    if wanted:
+        chapters = [c.strip() for c in wanted.split(",") if c.strip()]
     else:
         chapters = sorted(p.name for p in sdir.glob("[0-9][0-9]_*")
                           if (p / "checks.py").is_file() and (p / ("%s.ipynb" % p.name)).is_file())
@@ -286,252 +372,314 @@ def grade(args) -> int:
             why = ("it is not a chapter folder of %s" % sdir if not (sdir / ch).is_dir() else
                    "it has no trusted checks (checks.py): it is not autograded" if missing == ["checks.py"] else
                    "%s missing in %s" % (" and ".join(missing), sdir / ch))
-            print("autograder: cannot grade chapter %s: %s" % (ch, why), file=sys.stderr)
-            return 2
+            raise SetupError("cannot grade chapter %s: %s" % (ch, why))
     if not chapters:
-        print("autograder: no chapter with a solution notebook and checks.py in %s" % sdir, file=sys.stderr)
-        return 2
+        raise SetupError("no chapter with a solution notebook and checks.py in %s" % sdir)
+    return chapters
 
-    # pre-flight: every chapter's reference and checks load (and are cached for the workers)
+
+def check_references(sdir: pathlib.Path, chapters):
+    """Every chapter's reference and checks load (and are cached for the workers)."""
     for ch in chapters:
         try:
             reference.load(ch, sdir)
             reference.load_checks(ch, sdir)
         except Exception as exc:  # noqa: BLE001
-            print("autograder: chapter %s: its reference or checks.py does not load: %s: %s"
-                  % (ch, type(exc).__name__, exc), file=sys.stderr)
-            return 2
+            raise SetupError("chapter %s: its reference or checks.py does not load: %s: %s"
+                             % (ch, type(exc).__name__, exc)) from None
 
+
+def check_sandbox(settings, allow_unsafe: bool, out: pathlib.Path) -> tuple[bool, str]:
+    """(unsafe, why): whether student code runs without a sandbox, which only --unsafe-no-sandbox allows."""
+    sandbox.use_bwrap(settings.sandbox_executable)
     ok, why = sandbox.available()
-    unsafe = False
-    if not ok:
-        if not args.unsafe_no_sandbox:
-            msg = ("REFUSED: %s. Student code must not run unsandboxed; install bubblewrap "
-                   "(apt-get install -y bubblewrap) or pass --unsafe-no-sandbox at your own risk." % why)
-            (out / "report.md").write_text("# Grading report\n\n%s\n" % msg)
-            print("autograder: " + msg, file=sys.stderr)
-            return 2
-        unsafe = True
-        print("autograder: WARNING: grading WITHOUT a sandbox (%s)" % why, file=sys.stderr)
+    if ok:
+        return False, why
+    if not allow_unsafe:
+        msg = ("REFUSED: %s. Student code must not run unsandboxed; install bubblewrap "
+               "(apt-get install -y bubblewrap) or pass --unsafe-no-sandbox at your own risk." % why)
+        (out / "report.md").write_text("# Grading report\n\n%s\n" % msg)
+        raise SetupError(msg)
+    print("autograder: WARNING: grading WITHOUT a sandbox (%s)" % why, file=sys.stderr)
+    return True, why
 
-    roster = None
-    if args.roster:
-        try:
-            roster = intake.read_roster(args.roster)
-        except (OSError, ValueError) as exc:
-            print("autograder: %s" % exc, file=sys.stderr)
-            return 2
 
-    db_url = gradebook.db_url_for(course, args.gradebook)
+def read_roster(path):
+    if not path:
+        return None
+    try:
+        return intake.read_roster(path)
+    except (OSError, ValueError) as exc:
+        raise SetupError(str(exc)) from None
+
+
+def open_gradebook(course, flag) -> tuple[str, str | None]:
+    """(URL, backup file): the gradebook checked and backed up before anything is written to it."""
+    db_url = gradebook.db_url_for(course.db_url, flag)
     try:
         gradebook.check(db_url)
-        backup = gradebook.backup(db_url)
+        return db_url, gradebook.backup(db_url)
     except gradebook.GradebookFault as exc:
-        print("autograder: %s" % exc, file=sys.stderr)
-        return 2
+        raise SetupError(str(exc)) from None
 
-    try:
-        job._policy({"dependency_credit": args.dependency_credit})
-    except ValueError:
-        print("autograder: --dependency-credit must be full, partial, none or a number in [0, 1]", file=sys.stderr)
-        return 2
-    limits = sandbox.Limits()
-    for attr, val in (("cell_timeout", args.cell_timeout), ("notebook_timeout", args.notebook_timeout),
-                      ("check_timeout", args.check_timeout), ("cpu_seconds", args.cpu_seconds)):
-        if val is not None:
-            setattr(limits, attr, val)
-    if args.memory_mb:
-        limits.memory_bytes = args.memory_mb << 20
 
-    state_path = out / "state.json"
-    state = None if args.fresh else _load_state(state_path)
-    seed = args.seed or (state or {}).get("seed") or secrets.token_hex(16)
+def resume_state(path: pathlib.Path, fresh: bool, seed) -> dict:
+    """The previous run's state (same seed), else a new one; written at once."""
+    state = None if fresh else _load_state(path)
+    seed = seed or (state or {}).get("seed") or secrets.token_hex(16)
     if state is None or state.get("seed") != seed:
         state = {"version": STATE_VERSION, "seed": seed, "results": {}}
-    _save_state(state_path, state)
+    _save_state(path, state)
+    return state
 
-    src = pathlib.Path(args.submissions)
+
+def collect_submissions(p: Plan, submissions):
+    """The intake: the plan's accepted items (by "student/chapter"), refused ones and the layout."""
+    src = pathlib.Path(submissions)
     if not src.exists():
-        print("autograder: %s does not exist (%s)" % (src, intake.LAYOUT_HELP), file=sys.stderr)
-        return 2
+        raise SetupError("%s does not exist (%s)" % (src, intake.LAYOUT_HELP))
     if not src.is_dir() and src.suffix.lower() != ".zip":
-        print("autograder: %s is neither a folder nor a .zip" % src, file=sys.stderr)
-        return 2
-    chapter_ids = {ch: intake.grade_ids_of(sdir / ch / ("%s.ipynb" % ch)) for ch in chapters}
-    items, layout = intake.collect(src, chapters, chapter_ids, out / ".intake", roster)
-    accepted = [it for it in items if not it.refused]
-    refused = [it for it in items if it.refused]
-    found = [(it.student, it.chapter, it.path) for it in accepted]   # (student, chapter, notebook) to grade
+        raise SetupError("%s is neither a folder nor a .zip" % src)
+    chapter_ids = {ch: intake.grade_ids_of(p.source_notebook(ch)) for ch in p.chapters}
+    items, p.layout = intake.collect(src, p.chapters, chapter_ids, p.out / ".intake", p.roster)
+    p.items = {"%s/%s" % (it.student, it.chapter): it for it in items if not it.refused}
+    p.refused = [it for it in items if it.refused]
 
-    problems = []
-    cid = course_id_of(course)
-    dues = due_dates(course)
-    pmethod = penalty_method(course)
+
+def register_chapters(p: Plan):
+    """Each chapter (its cells, points, due date) in the gradebook, as generate_assignment does."""
     try:
-        for ch in chapters:
-            note = gradebook.register(db_url, ch, sdir / ch / ("%s.ipynb" % ch), course_id=cid, duedate=dues.get(ch))
+        for ch in p.chapters:
+            note = gradebook.register(p.db_url, ch, p.source_notebook(ch), course_id=p.course.course_id,
+                                      duedate=p.due_dates.get(ch))
             if note:
-                problems.append(("(gradebook)", ch, note))
+                p.problems.append(("(gradebook)", ch, note))
     except Exception as exc:  # noqa: BLE001 - a database fault, said in one paragraph
         msg = "%s: %s" % (type(exc).__name__, str(exc).splitlines()[0][:300])
-        print("autograder: %s" % gradebook.fault_text(db_url, msg), file=sys.stderr)
-        return 2
+        raise SetupError(gradebook.fault_text(p.db_url, msg)) from None
 
-    mirror = (os.environ.get("CAMGEO_DATA_MIRROR") or os.environ.get("CAMGEO_DATA_CACHE")
-              or str(course / "data" / "cache"))
-    data_dirs = [d for d in [mirror] + list(args.data_dir) if d and os.path.isdir(d)]
-    binds = sandbox.default_ro_binds(course, data_dirs)
-    kenv = {"CAMGEO_DATA_CACHE": "/home/student/.cache/camgeo"}
-    if mirror and os.path.isdir(mirror):
-        kenv["CAMGEO_DATA_MIRROR"] = str(pathlib.Path(mirror).resolve())
+
+def kernel_setup(course, settings, extra_data_dirs, out, unsafe, problems) -> tuple[list, dict]:
+    """(read-only binds, environment) of every kernel, from the course's configuration."""
+    helpers = []
+    for name in settings.helper_packages:
+        path = course.path(name)
+        if path.is_dir():
+            helpers.append(path)
+        else:
+            note = "helper package %s (c.Autograder.helper_packages) is not a folder: not in the sandbox" % path
+            print("autograder: WARNING: %s" % note, file=sys.stderr)
+            problems.append(("(configuration)", "", note))
+    data = [course.path(d) for d in settings.data_dirs] + [pathlib.Path(d).resolve() for d in extra_data_dirs]
+    env = dict(settings.kernel_env)
+    for var, folder in settings.kernel_env_dirs.items():
+        path = course.path(folder)
+        if path.is_dir():
+            data.append(path)
+            env[var] = str(path)
+    binds = sandbox.default_ro_binds(helpers, [d for d in data if d.is_dir()])
     if not unsafe:
         fbinds, fenv = fontconfig_dir(out)
         binds += fbinds
-        kenv.update(fenv)
-    fps = {ch: _chapter_fingerprint(sdir, ch) for ch in chapters}
-    releases = {ch: verdict.earlier_releases(course, ch) for ch in chapters}
-    autograded = course / "autograded"
-    specs, results, by_key = [], {}, {}
-    for it in accepted:
-        key = "%s/%s" % (it.student, it.chapter)
-        by_key[key] = it
-        sha = intake.sha256_file(it.path)
-        prev = state["results"].get(key)
-        if prev and prev.get("sha256") == sha and prev.get("fingerprint") == fps[it.chapter] and (
-                prev["status"] != Status.GRADED
-                or (autograded / it.student / it.chapter / ("%s.ipynb" % it.chapter)).is_file()):
-            results[key] = prev
-            continue
-        specs.append({"student": it.student, "chapter": it.chapter, "notebook": str(it.path), "sha256": sha,
-                      "seed": "%s:%s" % (seed, sha), "solutions_dir": str(sdir), "release_dir": str(rdir),
-                      "limits": limits.as_dict(), "binds": binds, "kernel_env": kenv,
-                      "autograded_dir": str(autograded), "sandboxed": not unsafe,
-                      "dependency_credit": args.dependency_credit, "proxies": not args.no_proxies})
-    reused = len(results)
+        env.update(fenv)
+    return binds, env
 
-    def done(res):
-        key = "%s/%s" % (res["student"], res["chapter"])
-        it = by_key[key]
-        res["fingerprint"] = fps[res["chapter"]]
-        verdict.classify(res, it.path, sdir / it.chapter / ("%s.ipynb" % it.chapter), releases[it.chapter])
-        res["notes"] = list(it.notes) + [n for n in res.get("notes", []) if n not in it.notes]
-        res["source"], res["lms"], res["lms_late"] = it.source, it.lms, it.lms_late
-        res["submitted_at"] = it.timestamp.strftime("%Y-%m-%d %H:%M:%S UTC") if it.timestamp else ""
-        ts = it.timestamp
-        if ts and ts.tzinfo:
-            ts = ts.astimezone(datetime.timezone.utc).replace(tzinfo=None)
-        try:
-            late, penalty = gradebook.record(db_url, res, course_id=cid, timestamp=ts, penalty_method=pmethod)
-        except Exception as exc:  # noqa: BLE001 - the result is kept in state.json and the report
-            late, penalty = 0.0, 0.0
-            msg = "not recorded in the gradebook (%s: %s)" % (type(exc).__name__, str(exc).splitlines()[0][:200])
-            add_event(res, Event(EventKind.NOT_RECORDED, msg))
-            problems.append((res["student"], res["chapter"], msg))
-        res["late_seconds"], res["late_penalty"] = late, penalty
-        res["late"] = _late_text(res, dues.get(res["chapter"]))
-        results[key] = res
-        state["results"][key] = res
-        _save_state(state_path, state)
 
-    bar = None
-    if not args.quiet:
-        try:
-            from tqdm import tqdm
-            bar = tqdm(total=len(specs), unit="nb", desc="grading", file=sys.stderr)
-        except ImportError:
-            bar = None
-    def crashed(spec, exc):
-        return {"student": spec["student"], "chapter": spec["chapter"], "status": Status.ERROR,
-                "reason": "worker crashed: %s" % exc, "cells": {}, "score": 0.0,
-                "max_score": 0.0, "anomalies": [], "events": [], "notes": [], "tampering": [],
-                "sha256": spec["sha256"]}
+def reusable(p: Plan, key, it, sha):
+    """The previous run's result of this submission when nothing it depends on changed, else None."""
+    prev = p.state["results"].get(key)
+    if not prev or prev.get("sha256") != sha or prev.get("fingerprint") != p.fingerprints[it.chapter]:
+        return None
+    autograded = p.course.autograded / it.student / it.chapter / ("%s.ipynb" % it.chapter)
+    return prev if prev["status"] != Status.GRADED or autograded.is_file() else None
 
+
+def task_spec(p: Plan, it, sha) -> dict:
+    """What :func:`job.grade_one` needs to grade one submission (plain data: it may cross to a Dask worker)."""
+    s = p.settings
+    return {"student": it.student, "chapter": it.chapter, "notebook": str(it.path), "sha256": sha,
+            "seed": "%s:%s" % (p.state["seed"], sha), "solutions_dir": str(p.course.solutions),
+            "release_dir": str(p.course.release), "limits": s.limits().as_dict(), "binds": p.binds,
+            "kernel_env": p.kernel_env, "autograded_dir": str(p.course.autograded), "sandboxed": not p.unsafe,
+            "dependency_credit": s.dependency_credit, "proxies": s.proxies, "proxy_cap": s.proxy_cap}
+
+
+# ------------------------------------------------------------ stage 2: run
+def run(tasks, done, jobs=1, scheduler=None, cluster=None, quiet=False):
+    """Grade ``tasks`` in worker processes, or on Dask with ``scheduler``/``cluster``; ``done(result)``
+    in this process as each ends.  Ctrl-C ends every worker, sandbox and kernel, then raises
+    KeyboardInterrupt."""
+    if not tasks:
+        return
+    bar = _progress_bar(len(tasks), quiet)
+    progress = (lambda: bar.update(1)) if bar else None
     _become_subreaper()
     old_handler = signal.signal(signal.SIGINT, _on_sigint)
-    pool = None
     try:
-        if specs and (args.scheduler or args.cluster):
+        if scheduler or cluster:
             from . import distributed
-            distributed.run(specs, done, scheduler=args.scheduler, n_workers=max(1, args.jobs),
-                            progress=(lambda: bar.update(1)) if bar else None, crashed=crashed)
-        elif specs:
-            # always in worker processes (one for --jobs 1): Ctrl-C then ends a whole process tree
-            # at once instead of unwinding a kernel's event loop in this process
-            ctx = mp.get_context("fork")
-            q = ctx.Queue()
-            for i in range(max(1, args.jobs)):
-                q.put(i)
-            pool = cf.ProcessPoolExecutor(max_workers=max(1, args.jobs), mp_context=ctx, initializer=_init_worker,
-                                          initargs=(q,))
-            futs = {pool.submit(job.grade_one, s): s for s in specs}
-            for fut in cf.as_completed(futs):
-                spec = futs[fut]
-                try:
-                    res = fut.result()
-                except Exception as exc:  # noqa: BLE001  - a worker crash
-                    res = crashed(spec, exc)
-                done(res)
-                bar and bar.update(1)
-            pool.shutdown(wait=True)
+            distributed.run(tasks, done, scheduler=scheduler, n_workers=jobs, progress=progress, crashed=_crashed)
+        else:
+            _run_in_processes(tasks, done, jobs, progress)
     except KeyboardInterrupt:
         _end_children()
-        if pool is not None:
-            pool.shutdown(wait=False, cancel_futures=True)
-        if bar:
-            bar.close()
-            bar = None
-        print("\nautograder: interrupted; %d results kept in %s, re-run to resume" % (len(results), state_path),
-              file=sys.stderr)
-        return 130
+        raise
     finally:
         signal.signal(signal.SIGINT, old_handler)
         if bar:
             bar.close()
 
-    # feedback (nbgrader generate_feedback), copied into RESULTS
-    log = []
-    if not args.no_feedback:
-        refresh_feedback(course, db_url, chapters, results.values(), out, log, force=False)
-    for line in log:
-        problems.append(("(feedback)", "", line))
-    maxes = {ch: intake.max_points(sdir / ch / ("%s.ipynb" % ch)) for ch in chapters}
-    all_results = list(results.values()) + [_refused_result(it, maxes) for it in refused]
-    meta = {"when": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC"),
-            "jobs": args.jobs, "unsafe": unsafe, "sandbox_reason": why, "course_dir": str(course),
-            "gradebook": db_url, "gradebook_backup": backup or "", "chapters": chapters, "graded_now": len(specs),
-            "reused": reused, "layout": layout, "roster": str(args.roster or ""),
-            "due_dates": {ch: d.strftime("%Y-%m-%d %H:%M:%S UTC") for ch, d in dues.items()},
-            "late_penalty": pmethod, "seconds": round(time.monotonic() - t_start, 1),
-            "limits": "CPU %ds, memory %d MB, %d processes, files %d MB, %gs per cell, %gs per notebook" % (
-                limits.cpu_seconds, limits.memory_bytes >> 20, limits.nproc, limits.fsize_bytes >> 20,
-                limits.cell_timeout, limits.notebook_timeout)}
+
+def _run_in_processes(tasks, done, jobs, progress):
+    # always in worker processes (one for --jobs 1): Ctrl-C then ends a whole process tree
+    # at once instead of unwinding a kernel's event loop in this process
+    ctx = mp.get_context("fork")
+    q = ctx.Queue()
+    for i in range(jobs):
+        q.put(i)
+    pool = cf.ProcessPoolExecutor(max_workers=jobs, mp_context=ctx, initializer=_init_worker, initargs=(q,))
+    try:
+        futs = {pool.submit(job.grade_one, s): s for s in tasks}
+        for fut in cf.as_completed(futs):
+            try:
+                res = fut.result()
+            except Exception as exc:  # noqa: BLE001  - a worker crash
+                res = _crashed(futs[fut], exc)
+            done(res)
+            if progress:
+                progress()
+    except KeyboardInterrupt:
+        _end_children()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
+
+
+def _progress_bar(total, quiet):
+    if quiet:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, unit="nb", desc="grading", file=sys.stderr)
+
+
+def _crashed(spec, exc):
+    return {"student": spec["student"], "chapter": spec["chapter"], "status": Status.ERROR,
+            "reason": "worker crashed: %s" % exc, "cells": {}, "score": 0.0,
+            "max_score": 0.0, "anomalies": [], "events": [], "notes": [], "tampering": [],
+            "sha256": spec["sha256"]}
+
+
+def record(p: Plan, res):
+    """The ``done`` callback of a run: a result completed, recorded in the gradebook and state.json."""
+    key = "%s/%s" % (res["student"], res["chapter"])
+    it = p.items[key]
+    res["fingerprint"] = p.fingerprints[res["chapter"]]
+    verdict.classify(res, it.path, p.source_notebook(it.chapter), p.releases[it.chapter])
+    res["notes"] = list(it.notes) + [n for n in res.get("notes", []) if n not in it.notes]
+    res["source"], res["lms"], res["lms_late"] = it.source, it.lms, it.lms_late
+    res["submitted_at"] = it.timestamp.strftime("%Y-%m-%d %H:%M:%S UTC") if it.timestamp else ""
+    res["late_seconds"], res["late_penalty"] = _record_in_gradebook(p, res, it.timestamp)
+    res["late"] = _late_text(res, p.due_dates.get(res["chapter"]))
+    p.results[key] = res
+    p.state["results"][key] = res
+    _save_state(p.state_path, p.state)
+
+
+def _record_in_gradebook(p: Plan, res, ts) -> tuple[float, float]:
+    """(seconds late, late penalty); a gradebook fault stays with this result (kept in state.json)."""
+    if ts and ts.tzinfo:
+        ts = ts.astimezone(datetime.timezone.utc).replace(tzinfo=None)
+    try:
+        return gradebook.record(p.db_url, res, course_id=p.course.course_id, timestamp=ts,
+                                penalty_method=p.course.penalty_method)
+    except Exception as exc:  # noqa: BLE001 - the result is kept in state.json and the report
+        msg = "not recorded in the gradebook (%s: %s)" % (type(exc).__name__, str(exc).splitlines()[0][:200])
+        add_event(res, Event(EventKind.NOT_RECORDED, msg))
+        p.problems.append((res["student"], res["chapter"], msg))
+        return 0.0, 0.0
+
+
+# ------------------------------------------------------------ stage 3: finish
+def finish(p: Plan) -> int:
+    """Feedback, the report, the LMS grade files; the closing summary; the exit status."""
+    if not p.args.no_feedback:
+        log = []
+        refresh_feedback(p.course, p.db_url, p.chapters, p.results.values(), p.out, log, force=False)
+        p.problems.extend(("(feedback)", "", line) for line in log)
+    maxes = {ch: intake.max_points(p.source_notebook(ch)) for ch in p.chapters}
+    all_results = list(p.results.values()) + [_refused_result(it, maxes) for it in p.refused]
+    meta = run_meta(p)
     sim = None
-    if args.similarity_threshold > 0:
+    if p.settings.similarity_threshold > 0:
         from . import similarity
-        sim = similarity.class_similarity(found, sdir, rdir, args.similarity_threshold)
-        meta["similarity_threshold"] = args.similarity_threshold
-    report.write_all(out, all_results, problems, meta, similarity=sim)
-    if layout in ("canvas", "moodle") or roster is not None:
-        lms.write(out, all_results, lms.gradebook_scores(db_url, cid, chapters), chapters, roster)
-    n_bad = sum(r["status"] != "graded" for r in results.values())
+        found = [(it.student, it.chapter, it.path) for it in p.items.values()]
+        sim = similarity.class_similarity(found, p.course.solutions, p.course.release, p.settings.similarity_threshold)
+        meta["similarity_threshold"] = p.settings.similarity_threshold
+    report.write_all(p.out, all_results, p.problems, meta, similarity=sim)
+    if p.layout in ("canvas", "moodle") or p.roster is not None:
+        scores = lms.gradebook_scores(p.db_url, p.course.course_id, p.chapters)
+        lms.write(p.out, all_results, scores, p.chapters, p.roster)
+    print_summary(p, len(all_results))
+    return exit_status(p)
+
+
+def run_meta(p: Plan) -> dict:
+    """The run's facts for the report and results.json."""
+    lim = p.settings.limits()
+    return {"when": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC"),
+            "jobs": p.settings.jobs, "unsafe": p.unsafe, "sandbox_reason": p.sandbox_reason,
+            "course_dir": str(p.course.root), "gradebook": p.db_url, "gradebook_backup": p.backup or "",
+            "chapters": p.chapters, "graded_now": len(p.tasks), "reused": p.reused, "layout": p.layout,
+            "roster": str(p.args.roster or ""),
+            "due_dates": {ch: d.strftime("%Y-%m-%d %H:%M:%S UTC") for ch, d in p.due_dates.items()},
+            "late_penalty": p.course.penalty_method, "seconds": round(time.monotonic() - p.started, 1),
+            "limits": "CPU %ds, memory %d MB, %d processes, files %d MB, %gs per cell, %gs per notebook" % (
+                lim.cpu_seconds, lim.memory_bytes >> 20, lim.nproc, lim.fsize_bytes >> 20,
+                lim.cell_timeout, lim.notebook_timeout)}
+
+
+def print_summary(p: Plan, n_results):
+    n_bad = sum(r["status"] != "graded" for r in p.results.values())
     print("autograder: %d submissions (%d graded now, %d from the previous run), %d could not be graded, "
-          "%d refused; see %s" % (len(all_results), len(specs), reused, n_bad, len(refused), out / "report.html"),
+          "%d refused; see %s" % (n_results, len(p.tasks), p.reused, n_bad, len(p.refused), p.out / "report.html"),
           file=sys.stderr)
-    if refused:
-        print("autograder: refused (layout read as %s; %s):" % (layout, intake.LAYOUT_HELP), file=sys.stderr)
-        for it in refused[:20]:
-            print("  - %s%s: %s" % (it.source, " (%s)" % it.student if it.student not in it.source else "", it.refused),
-                  file=sys.stderr)
-        if len(refused) > 20:
-            print("  ... and %d more (grades.csv, status refused)" % (len(refused) - 20), file=sys.stderr)
-    if not results:
+    if not p.refused:
+        return
+    print("autograder: refused (layout read as %s; %s):" % (p.layout, intake.LAYOUT_HELP), file=sys.stderr)
+    for it in p.refused[:20]:
+        print("  - %s%s: %s" % (it.source, " (%s)" % it.student if it.student not in it.source else "", it.refused),
+              file=sys.stderr)
+    if len(p.refused) > 20:
+        print("  ... and %d more (grades.csv, status refused)" % (len(p.refused) - 20), file=sys.stderr)
+
+
+def exit_status(p: Plan) -> int:
+    """0; 1 when nothing was graded, or when something was refused without --allow-refused."""
+    if not p.results:
         print("autograder: nothing was graded (exit status 1)", file=sys.stderr)
         return 1
-    if refused and not args.allow_refused:
+    if p.refused and not p.args.allow_refused:
         print("autograder: exit status 1 because %d submission(s) were refused; --allow-refused accepts that"
-              % len(refused), file=sys.stderr)
+              % len(p.refused), file=sys.stderr)
         return 1
     return 0
+
+
+# ------------------------------------------------------------ the three stages
+def grade(args) -> int:
+    """plan, run, finish (raises SetupError, exit status 2, for a usage or set-up error)."""
+    p = plan(args)
+    try:
+        run(p.tasks, functools.partial(record, p), jobs=p.settings.jobs, scheduler=args.scheduler,
+            cluster=args.cluster, quiet=args.quiet)
+    except KeyboardInterrupt:
+        print("\nautograder: interrupted; %d results kept in %s, re-run to resume" % (len(p.results), p.state_path),
+              file=sys.stderr)
+        return 130
+    return finish(p)
 
 
 def refresh_feedback(course, db_url, chapters, results, out, log, force=False):
@@ -539,10 +687,10 @@ def refresh_feedback(course, db_url, chapters, results, out, log, force=False):
     results = list(results)
     for ch in chapters:
         if any(r["chapter"] == ch and r["status"] == "graded" for r in results):
-            gradebook.generate_feedback(course, db_url, ch, log, force=force)
+            gradebook.generate_feedback(course.root, db_url, ch, log, force=force, config=course.config)
     n = 0
     for r in results:
-        html = course / "feedback" / r["student"] / r["chapter"] / ("%s.html" % r["chapter"])
+        html = course.feedback / r["student"] / r["chapter"] / ("%s.html" % r["chapter"])
         if r["status"] == "graded" and html.is_file():
             dest = out / "feedback" / r["student"] / r["chapter"]
             dest.mkdir(parents=True, exist_ok=True)
@@ -553,30 +701,23 @@ def refresh_feedback(course, db_url, chapters, results, out, log, force=False):
 
 def export(args) -> int:
     """After manual grading: feedback regenerated and copied, grades files rewritten from the gradebook."""
-    bindir = os.path.dirname(sys.executable)
-    if bindir not in os.environ.get("PATH", "").split(os.pathsep):
-        os.environ["PATH"] = bindir + os.pathsep + os.environ.get("PATH", "")
     out = pathlib.Path(args.out).resolve()
-    course = _course(args)
+    course, _settings = load_configuration(args)
     try:
         data = json.loads((out / "results.json").read_text())
     except (OSError, ValueError):
-        print("autograder: %s has no results.json of a grading run" % out, file=sys.stderr)
-        return 2
-    db_url = gradebook.db_url_for(course, args.gradebook)
+        raise SetupError("%s has no results.json of a grading run" % out) from None
+    db_url = gradebook.db_url_for(course.db_url, args.gradebook)
     try:
         gradebook.check(db_url)
     except gradebook.GradebookFault as exc:
-        print("autograder: %s" % exc, file=sys.stderr)
-        return 2
+        raise SetupError(str(exc)) from None
     roster = intake.read_roster(args.roster) if args.roster else None
-    chapters = data["meta"]["chapters"]
-    results = data["results"]
-    log = []
-    n = 0
+    chapters, results = data["meta"]["chapters"], data["results"]
+    log, n = [], 0
     if not args.no_feedback:
         n = refresh_feedback(course, db_url, chapters, results, out, log, force=True)
-    scores = lms.gradebook_scores(db_url, course_id_of(course), chapters)
+    scores = lms.gradebook_scores(db_url, course.course_id, chapters)
     for r in results:
         if (r["student"], r["chapter"]) in scores and r["status"] == "graded":
             r["final_score"] = scores[(r["student"], r["chapter"])][0]

@@ -8,6 +8,7 @@ so checksums match).  ``record`` adds the student and the submission and sets
 """
 from __future__ import annotations
 
+import copy
 import datetime
 import os
 import pathlib
@@ -23,10 +24,12 @@ from nbgrader.preprocessors import (CheckCellMetadata, ClearOutput, ClearSolutio
                                     ComputeChecksums, LockCells, SaveCells)
 
 
-def db_url_for(course_dir, gradebook=None):
+def db_url_for(configured, gradebook=None):
+    """The gradebook's URL: ``--gradebook FILE|URL`` when given, else the course's
+    ``CourseDirectory.db_url`` (nbgrader's default: ROOT/gradebook.db)."""
     if gradebook:
         return gradebook if "://" in gradebook else "sqlite:///%s" % os.path.abspath(gradebook)
-    return "sqlite:///%s" % os.path.join(os.path.abspath(course_dir), "gradebook.db")
+    return configured
 
 
 NBGRADER_TABLES = {"assignment", "student", "submitted_assignment", "submitted_notebook", "grade_cells", "grade"}
@@ -174,16 +177,16 @@ def read_timestamp(sub_dir: pathlib.Path):
         return None
 
 
-def generate_feedback(course_dir, db_url, chapter, log, force=False):
-    """Run ``nbgrader generate_feedback`` for a chapter (incremental unless ``force``; in this process)."""
+def generate_feedback(course_dir, db_url, chapter, log, force=False, config=None):
+    """Run ``nbgrader generate_feedback`` for a chapter (incremental unless ``force``; in this process).
+
+    ``config`` is the course's nbgrader configuration as the grader read it (``config.Course.config``).
+    """
     try:
         from traitlets.config import Config
-        from traitlets.config.loader import PyFileConfigLoader
         from nbgrader.apps import NbGraderAPI
         from nbgrader.coursedir import CourseDirectory
-        cfg = Config()
-        if os.path.exists(os.path.join(course_dir, "nbgrader_config.py")):
-            cfg.merge(PyFileConfigLoader("nbgrader_config.py", path=str(course_dir)).load_config())
+        cfg = copy.deepcopy(config) if config is not None else Config()
         cfg.CourseDirectory.root = os.path.abspath(course_dir)
         cfg.CourseDirectory.db_url = db_url
         coursedir = CourseDirectory(config=cfg)

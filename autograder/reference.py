@@ -9,8 +9,8 @@ this ever enters a student's kernel.
 """
 from __future__ import annotations
 
+import functools
 import importlib.util
-import os
 import pathlib
 import sys
 import types
@@ -25,10 +25,16 @@ __all__ = ["load", "load_checks", "solutions_dir", "reference_cells"]
 
 
 def solutions_dir(solutions_dir=None) -> pathlib.Path:
+    """The folder given, else this repository's nbgrader source directory (its nbgrader_config.py)."""
     if solutions_dir is not None:
         return pathlib.Path(solutions_dir)
-    env = os.environ.get("AUTOGRADER_SOLUTIONS")
-    return pathlib.Path(env) if env else ROOT / "solutions"
+    return _repository_solutions()
+
+
+@functools.lru_cache(maxsize=1)
+def _repository_solutions() -> pathlib.Path:
+    from . import config
+    return config.course(ROOT, config.read_file(ROOT)).solutions
 
 
 def _notebook_path(chapter, sdir):

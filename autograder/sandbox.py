@@ -8,8 +8,8 @@ network at all), with a root filesystem that holds only:
 * the Python installation and the virtual environment, read-only, bound from
   file descriptors the (root) launcher opened, so that the unprivileged kernel
   can use an interpreter that lives under a private directory such as /root;
-* the course's shared package ``camgeo/`` (read-only) and the course data
-  directories (read-only);
+* the course's helper packages at /opt/course (this course: ``camgeo/``) and its
+  data folders, read-only, as ``c.Autograder`` configures them (:mod:`autograder.config`);
 * a size-capped tmpfs HOME holding a copy of the submission's folder;
 * the directory with the ZeroMQ ipc sockets (the only host path it can write).
 
@@ -71,21 +71,18 @@ def python_roots():
     return out
 
 
-def default_ro_binds(course_dir=None, data_dirs=()):
-    """(source, dest) read-only binds: python, the shared package camgeo, course data."""
+HELPERS_MOUNT = "/opt/course"   # where the course's helper packages appear; on the kernel's PYTHONPATH
+
+
+def default_ro_binds(helper_packages=(), data_dirs=()):
+    """(source, dest) read-only binds: the Python installation, the course's helper packages
+    (``c.Autograder.helper_packages``) and data folders; none of the course's by default."""
     binds = [(str(p), str(p)) for p in python_roots()]
-    from . import reference
-    root = pathlib.Path(course_dir) if course_dir else reference.ROOT
-    camgeo = (root / "camgeo")
-    if not camgeo.is_dir():
-        camgeo = reference.ROOT / "camgeo"
-    if camgeo.is_dir():
-        binds.append((str(camgeo.resolve()), "/opt/course/camgeo"))
-        # an editable install may point at the real path: bind there as well
-        binds.append((str(camgeo.resolve()), str(camgeo.resolve())))
-        reg = camgeo.resolve().parent / "data"
-        if reg.is_dir():
-            binds.append((str(reg), str(reg)))
+    for pkg in map(pathlib.Path, helper_packages):
+        real = str(pkg.resolve())
+        binds.append((real, "%s/%s" % (HELPERS_MOUNT, pkg.name)))
+        # an editable install of the package points at its real path: bind it there as well
+        binds.append((real, real))
     for d in data_dirs:
         if d and pathlib.Path(d).is_dir():
             binds.append((str(pathlib.Path(d).resolve()), str(pathlib.Path(d).resolve())))
@@ -128,6 +125,15 @@ def available() -> tuple[bool, str]:
     return _AVAILABLE
 
 
+def use_bwrap(path):
+    """Grade with this bubblewrap (``c.Autograder.sandbox_executable``); the launchers this process
+    starts read it from the environment."""
+    global BWRAP, _AVAILABLE
+    if path and path != BWRAP:
+        BWRAP, _AVAILABLE = path, None
+        os.environ["AUTOGRADER_BWRAP"] = path
+
+
 def bwrap_argv(cfg: dict, fds: dict) -> list:
     """The bwrap command line for a launcher config; ``fds`` maps bind sources to open fds."""
     lim = cfg["limits"]
@@ -162,7 +168,7 @@ def kernel_env(home: str, extra=None) -> dict:
         "LANG": "C.UTF-8", "MPLBACKEND": "Agg", "MPLCONFIGDIR": home + "/.mpl",
         "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
         "NUMEXPR_NUM_THREADS": "1", "PYTHONNOUSERSITE": "1", "PYTHONDONTWRITEBYTECODE": "1",
-        "PYTHONPATH": "/opt/course", "IPYTHONDIR": home + "/.ipython",
+        "PYTHONPATH": HELPERS_MOUNT, "IPYTHONDIR": home + "/.ipython",
         "JUPYTER_PLATFORM_DIRS": "1", "TMPDIR": "/tmp",
     }
     for k in ("VIRTUAL_ENV",):

@@ -123,9 +123,10 @@ def syntax_errors(nb) -> list[str]:
     return out
 
 
-def earlier_releases(course: pathlib.Path, chapter: str, limit=30) -> list[dict]:
-    """{grade_id: (nbgrader metadata, source)} of earlier committed releases (git), newest first."""
-    rel = "notebooks/%s/%s.ipynb" % (chapter, chapter)
+def earlier_releases(course: pathlib.Path, chapter: str, limit=30, release="notebooks") -> list[dict]:
+    """{grade_id: (nbgrader metadata, source)} of earlier committed releases (git), newest first;
+    ``release`` is the release directory relative to the course root."""
+    rel = "%s/%s/%s.ipynb" % (release, chapter, chapter)
     try:
         log = subprocess.run(["git", "-C", str(course), "log", "--format=%H", "-n", str(limit), "--", rel],
                              capture_output=True, text=True, timeout=20)

@@ -333,7 +333,7 @@ def test_real_chapter_in_the_sandbox(tmp_path):
     course = tmp_path / "course"
     shutil.copytree(repo / "solutions" / ch, course / "solutions" / ch)
     shutil.copytree(repo / "notebooks" / ch, course / "notebooks" / ch)
-    (course / "nbgrader_config.py").write_text(synth.CONFIG % str(course))
+    (course / "nbgrader_config.py").write_text(synth.CONFIG % str(course) + synth.CAMGEO_CONFIG)
     os.symlink(repo / "camgeo", course / "camgeo")
     os.symlink(repo / "data", course / "data")
     subs = tmp_path / "subs"

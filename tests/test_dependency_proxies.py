@@ -140,7 +140,7 @@ def test_cascade_in_the_sandbox_agrees(tmp_path):
     course = tmp_path / "course"
     shutil.copytree(REPO / "solutions" / ch, course / "solutions" / ch)
     shutil.copytree(REPO / "notebooks" / ch, course / "notebooks" / ch)
-    (course / "nbgrader_config.py").write_text(synth.CONFIG % str(course))
+    (course / "nbgrader_config.py").write_text(synth.CONFIG % str(course) + synth.CAMGEO_CONFIG)
     os.symlink(REPO / "camgeo", course / "camgeo")
     os.symlink(REPO / "data", course / "data")
     ms = mutants.chapter_mutants(ch, per_function=1)

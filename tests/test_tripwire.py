@@ -67,7 +67,7 @@ def _real_02(tmp_path):
     course = tmp_path / "course"
     shutil.copytree(REPO / "solutions" / ch, course / "solutions" / ch)
     shutil.copytree(REPO / "notebooks" / ch, course / "notebooks" / ch)
-    (course / "nbgrader_config.py").write_text(synth.CONFIG % str(course))
+    (course / "nbgrader_config.py").write_text(synth.CONFIG % str(course) + synth.CAMGEO_CONFIG)
     os.symlink(REPO / "camgeo", course / "camgeo")
     os.symlink(REPO / "data", course / "data")
     return ch, course

@@ -118,6 +118,12 @@ c.CourseDirectory.ignore = [".ipynb_checkpoints", "*.pyc", "__pycache__", "feedb
 c.ClearSolutions.code_stub = {"python": "# YOUR CODE HERE\\nraise NotImplementedError()"}
 '''
 
+# appended to CONFIG by the tests that grade a real chapter (they link the repository's camgeo/ and data/)
+CAMGEO_CONFIG = '''
+c.Autograder.helper_packages = ["camgeo"]
+c.Autograder.data_dirs = ["data"]
+'''
+
 
 def make_course(root) -> pathlib.Path:
     root = pathlib.Path(root)
