@@ -139,7 +139,6 @@ def build_parser():
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
-    _put_environment_on_path()
     try:
         return export(args) if args.cmd == "export" else grade(args)
     except SetupError as exc:
@@ -323,6 +322,7 @@ class Plan:
 
 def plan(args) -> Plan:
     """Resolve the configuration and the course, check the set-up, and decide what to grade."""
+    _put_environment_on_path()
     course, settings = load_configuration(args)
     out = pathlib.Path(args.out).resolve()
     out.mkdir(parents=True, exist_ok=True)
@@ -701,6 +701,7 @@ def refresh_feedback(course, db_url, chapters, results, out, log, force=False):
 
 def export(args) -> int:
     """After manual grading: feedback regenerated and copied, grades files rewritten from the gradebook."""
+    _put_environment_on_path()
     out = pathlib.Path(args.out).resolve()
     course, _settings = load_configuration(args)
     try:
