@@ -84,7 +84,17 @@ def build_parser():
                                 epilog="Settings not given as flags come from c.Autograder in the course's "
                                        "nbgrader_config.py (README, section Configuration).")
     sub = p.add_subparsers(dest="cmd", required=True)
-    g = sub.add_parser("grade", help="grade a class")
+    _grade_flags(sub.add_parser("grade", help="grade a class"))
+    e = sub.add_parser("export", help="after manual grading: refresh feedback and the LMS grade files in RESULTS")
+    e.add_argument("--out", required=True, help="the RESULTS folder of a grading run")
+    e.add_argument("--course-dir", default=None)
+    e.add_argument("--gradebook", default=None)
+    e.add_argument("--roster", default=None)
+    e.add_argument("--no-feedback", action="store_true")
+    return p
+
+
+def _grade_flags(g):
     g.add_argument("submissions", help="folder SUBMISSIONS/<student>/<chapter>/<chapter>.ipynb, or an LMS "
                    "download (Canvas, Moodle; folder or zip)")
     g.add_argument("--out", required=True, help="RESULTS folder (grades.csv, report, feedback, state)")
@@ -128,13 +138,6 @@ def build_parser():
     g.add_argument("--no-proxies", action="store_true", default=None,
                    help="judge every exercise only as submitted (no reference proxies for earlier exercises; "
                         "c.Autograder.proxies = False)")
-    e = sub.add_parser("export", help="after manual grading: refresh feedback and the LMS grade files in RESULTS")
-    e.add_argument("--out", required=True, help="the RESULTS folder of a grading run")
-    e.add_argument("--course-dir", default=None)
-    e.add_argument("--gradebook", default=None)
-    e.add_argument("--roster", default=None)
-    e.add_argument("--no-feedback", action="store_true")
-    return p
 
 
 def main(argv=None) -> int:
@@ -310,7 +313,7 @@ class Plan:
     fingerprints: dict = dataclasses.field(default_factory=dict)
     releases: dict = dataclasses.field(default_factory=dict)  # chapter -> earlier committed releases
     due_dates: dict = dataclasses.field(default_factory=dict)  # chapter -> naive UTC datetime
-    started: float = dataclasses.field(default_factory=time.monotonic)
+    started: float = 0.0         # time.monotonic() when the run began
 
     @property
     def state_path(self) -> pathlib.Path:
@@ -322,6 +325,7 @@ class Plan:
 
 def plan(args) -> Plan:
     """Resolve the configuration and the course, check the set-up, and decide what to grade."""
+    started = time.monotonic()
     _put_environment_on_path()
     course, settings = load_configuration(args)
     out = pathlib.Path(args.out).resolve()
@@ -333,15 +337,20 @@ def plan(args) -> Plan:
     db_url, backup = open_gradebook(course, args.gradebook)
     p = Plan(args=args, course=course, settings=settings, out=out, chapters=chapters, db_url=db_url,
              backup=backup, unsafe=unsafe, sandbox_reason=why, roster=roster,
-             state=resume_state(out / "state.json", args.fresh, args.seed))
+             state=resume_state(out / "state.json", args.fresh, args.seed), started=started)
     collect_submissions(p, args.submissions)
     p.due_dates = {ch: datetime_utc(when) for ch, when in settings.due_dates.items()}
     register_chapters(p)
     p.binds, p.kernel_env = kernel_setup(course, settings, args.data_dir, out, unsafe, p.problems)
-    release = course.release.relative_to(course.root) if course.release.is_relative_to(course.root) else None
     for ch in chapters:
         p.fingerprints[ch] = _chapter_fingerprint(course.solutions, ch)
-        p.releases[ch] = verdict.earlier_releases(course.root, ch, release=str(release)) if release else []
+        p.releases[ch] = earlier_releases(course, ch)
+    plan_tasks(p)
+    return p
+
+
+def plan_tasks(p: Plan):
+    """Each accepted submission: its previous result when nothing changed, else a task to grade."""
     for key, it in p.items.items():
         sha = intake.sha256_file(it.path)
         prev = reusable(p, key, it, sha)
@@ -350,7 +359,13 @@ def plan(args) -> Plan:
         else:
             p.tasks.append(task_spec(p, it, sha))
     p.reused = len(p.results)
-    return p
+
+
+def earlier_releases(course, chapter) -> list:
+    """The chapter's earlier committed releases (git history of the release directory)."""
+    if not course.release.is_relative_to(course.root):
+        return []
+    return verdict.earlier_releases(course.root, chapter, release=str(course.release.relative_to(course.root)))
 
 
 def datetime_utc(when):

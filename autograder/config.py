@@ -155,11 +155,6 @@ class Autograder(Configurable):
                       check_timeout=self.check_timeout, output_bytes=self.output_bytes,
                       kernel_start_timeout=self.kernel_start_timeout)
 
-    def credit(self) -> float:
-        """``dependency_credit`` as a fraction."""
-        v = self.dependency_credit
-        return {"full": 1.0, "partial": 0.5, "none": 0.0}[v] if v in CREDIT_WORDS else float(v)
-
 
 @dataclasses.dataclass(frozen=True)
 class Course:
