@@ -39,21 +39,25 @@ class Autograder(Configurable):
     """Settings of ``python -m autograder grade`` (``c.Autograder.<name>`` in nbgrader_config.py)."""
 
     # ---- limits of each sandboxed kernel (defaults: sandbox.Limits)
-    cell_timeout = Float(_L.cell_timeout, help="Wall seconds per notebook cell (--cell-timeout).")
-    notebook_timeout = Float(_L.notebook_timeout, help="Wall seconds for a whole notebook (--notebook-timeout).")
-    check_timeout = Float(_L.check_timeout, help="Wall seconds per trusted check, all its cases (--check-timeout).")
-    kernel_start_timeout = Float(_L.kernel_start_timeout, help="Wall seconds a kernel may take to start.")
-    cpu_seconds = Integer(_L.cpu_seconds, help="CPU seconds of each kernel process, RLIMIT_CPU (--cpu-seconds).")
-    memory_mb = Integer(_L.memory_bytes >> 20, help="Address space of the kernel in MB, RLIMIT_AS (--memory-mb).")
-    nproc = Integer(_L.nproc, help="Processes and threads of the kernel's user, RLIMIT_NPROC.")
-    file_size_mb = Integer(_L.fsize_bytes >> 20, help="Largest file the kernel may write in MB, RLIMIT_FSIZE.")
-    open_files = Integer(_L.nofile, help="Open files of the kernel, RLIMIT_NOFILE.")
-    home_mb = Integer(_L.home_bytes >> 20, help="Size in MB of the kernel's HOME (a tmpfs with the submission).")
-    output_bytes = Integer(_L.output_bytes, help="Output kept per cell in bytes; the rest is dropped.")
-    for _t in (cell_timeout, notebook_timeout, check_timeout, kernel_start_timeout, cpu_seconds, memory_mb, nproc,
-               file_size_mb, open_files, home_mb, output_bytes):
-        _t.tag(config=True)
-    del _t
+    cell_timeout = Float(_L.cell_timeout, help="Wall seconds per notebook cell (--cell-timeout).").tag(config=True)
+    notebook_timeout = Float(
+        _L.notebook_timeout, help="Wall seconds for a whole notebook (--notebook-timeout).").tag(config=True)
+    check_timeout = Float(
+        _L.check_timeout, help="Wall seconds per trusted check, all its cases (--check-timeout).").tag(config=True)
+    kernel_start_timeout = Float(
+        _L.kernel_start_timeout, help="Wall seconds a kernel may take to start.").tag(config=True)
+    cpu_seconds = Integer(
+        _L.cpu_seconds, help="CPU seconds of each kernel process, RLIMIT_CPU (--cpu-seconds).").tag(config=True)
+    memory_mb = Integer(
+        _L.memory_bytes >> 20, help="Address space of the kernel in MB, RLIMIT_AS (--memory-mb).").tag(config=True)
+    nproc = Integer(_L.nproc, help="Processes and threads of the kernel's user, RLIMIT_NPROC.").tag(config=True)
+    file_size_mb = Integer(
+        _L.fsize_bytes >> 20, help="Largest file the kernel may write in MB, RLIMIT_FSIZE.").tag(config=True)
+    open_files = Integer(_L.nofile, help="Open files of the kernel, RLIMIT_NOFILE.").tag(config=True)
+    home_mb = Integer(
+        _L.home_bytes >> 20, help="Size in MB of the kernel's HOME (a tmpfs with the submission).").tag(config=True)
+    output_bytes = Integer(
+        _L.output_bytes, help="Output kept per cell in bytes; the rest is dropped.").tag(config=True)
 
     # ---- how a class is graded
     jobs = Integer(1, help="Submissions graded at once: worker processes, or Dask workers of --cluster local "
