@@ -13,7 +13,7 @@ PYTEST_ARGS ?= -n 2 --dist loadgroup
 help:
 	@echo "make lab       create .venv and open JupyterLab on the student notebooks"
 	@echo "make test      create .venv and run the whole test suite"
-	@echo "make lint      ruff on the grader and the benchmarks (rules in pyproject.toml)"
+	@echo "make lint      ruff on all the Python code (rules in pyproject.toml)"
 	@echo "make release   regenerate notebooks/ from solutions/ (CHAPTERS=01_frames for one)"
 	@echo "make grade     grade SUBMISSIONS=submitted (folder or LMS zip) into RESULTS=results, JOBS=2, ROSTER=csv"
 	@echo "make formgrader  JupyterLab on the course root: manual grading at /formgrader"
@@ -49,9 +49,9 @@ browser-tools:
 	    apt-get update -qq && apt-get install -y -qq chromium >/dev/null; \
 	  else echo "chromium is missing: the browser tests will be skipped (apt-get install chromium)"; fi; }
 
-# ruff on the grader and the benchmarks (tests/ and camgeo/ are not yet clean: issue 16)
+# ruff on all the Python code: grader, benchmarks, tests, the helper package, the book's build (rules in pyproject.toml)
 lint: venv
-	$(BIN)/ruff check autograder benchmarks
+	$(BIN)/ruff check autograder benchmarks tests camgeo book
 
 test: venv sandbox-tools browser-tools
 	MPLBACKEND=Agg $(BIN)/python -m pytest $(PYTEST_ARGS)

@@ -1,4 +1,5 @@
-"""The code the grader sends into the student's kernel to call the student's functions.
+"""The grader's side of the kernel wire: the cells sent into the student's kernel, and the strict
+parser of what comes back (the code that runs there is :mod:`autograder.kernel_caller`).
 
 The kernel sees only: the wire-format source, the function name, and this
 run's inputs as plain data (never the seed, never the reference, never the
@@ -7,7 +8,11 @@ grader parses it strictly (:func:`parse`).  Anything else is a fail.
 """
 from __future__ import annotations
 
+import contextlib
+import io
 import pathlib
+import secrets
+import sys
 
 import nbformat
 
@@ -15,6 +20,8 @@ from . import wire
 
 WIRE_SRC = (pathlib.Path(__file__).parent / "wire.py").read_text()
 TRIPWIRE_SRC = (pathlib.Path(__file__).parent / "tripwire.py").read_text()
+# the caller is a real module (linted, importable); its text is what the kernel runs
+CALLER_SRC = (pathlib.Path(__file__).parent / "kernel_caller.py").read_text()
 
 _PRELUDE = r'''
 __ag_wire = {}
@@ -23,112 +30,19 @@ __ag_trip = {"__name__": "autograder_tripwire"}
 exec(compile(%(trip)r, "<autograder tripwire>", "exec"), __ag_trip)
 '''
 
-_CALL = r'''
-def __ag_proxy(dep, mark, budget, counts):
-    # stands in for an earlier exercise function: the grader computes the reference value
-    # in its own process; only plain data crosses the kernel's stdin channel
-    import builtins
-    w = __ag_wire
-    def proxy(*args, **kwargs):
-        if budget[0] <= 0:
-            raise RuntimeError("too many calls to the reference %s in one check" % dep)
-        budget[0] -= 1
-        counts[dep] = counts.get(dep, 0) + 1
-        reply = input(mark + "PROXY" + w["dumps"]([dep, list(args), dict(kwargs)]))
-        out = w["loads"](reply)
-        if "value" in out:
-            return out["value"]
-        exc = {"ValueError": ValueError, "TypeError": TypeError, "ZeroDivisionError": ZeroDivisionError,
-               "IndexError": IndexError, "KeyError": KeyError, "ArithmeticError": ArithmeticError}
-        kind = str(out.get("raise", "RuntimeError"))
-        if kind.endswith("LinAlgError"):
-            import numpy.linalg
-            raise numpy.linalg.LinAlgError(out.get("msg", ""))
-        raise exc.get(kind.rsplit(".", 1)[-1], RuntimeError)(out.get("msg", ""))
-    proxy.__name__ = proxy.__qualname__ = dep
-    return proxy
-
-
-def __ag_call(name, text, mark, forbid=(), proxies=(), cap=0):
-    import sys, io, contextlib
-    sys.settrace(None)
-    sys.setprofile(None)
-    w = __ag_wire
-    f = globals().get(name)
-    counts, bound = {}, {}
-    if proxies and callable(f) and isinstance(getattr(f, "__globals__", None), dict):
-        budget = [cap]
-        for dep in proxies:
-            if dep != name:
-                bound[dep] = f.__globals__.get(dep, __ag_wire)
-                f.__globals__[dep] = __ag_proxy(dep, mark, budget, counts)
-    if f is None:
-        out = {"status": "missing"}
-    elif not callable(f):
-        out = {"status": "not-callable", "type": type(f).__name__}
-    else:
-        results = []
-        cases = w["loads"](text)
-        guard = __ag_trip["Guard"](forbid, name) if forbid else None
-        fired, unarmed = [], []
-        import time as _time
-        spent = 0.0
-        try:
-            if guard is not None:
-                t0 = _time.process_time()
-                guard.__enter__()
-                guard.held(f)
-                spent += _time.process_time() - t0
-            for args in cases:
-                buf = io.StringIO()
-                try:
-                    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
-                        r = f(*args)
-                except KeyboardInterrupt:
-                    raise
-                except BaseException as e:
-                    results.append({"raised": [c.__module__ + "." + c.__qualname__ for c in type(e).__mro__],
-                                    "msg": str(e)[:300]})
-                    continue
-                finally:
-                    if guard is not None:
-                        guard.problems()
-                try:
-                    w["encode"](r)
-                    results.append({"value": r})
-                except Exception as e:
-                    results.append({"unencodable": "%s: %s" % (type(e).__name__, str(e)[:200])})
-        finally:
-            if guard is not None:
-                t0 = _time.process_time()
-                guard.__exit__(None, None, None)
-                spent += _time.process_time() - t0
-                fired, unarmed = list(guard.fired), list(guard.unarmed)
-            for dep, old in bound.items():
-                if old is __ag_wire:
-                    f.__globals__.pop(dep, None)
-                else:
-                    f.__globals__[dep] = old
-        out = {"status": "ok", "results": results}
-        if proxies:
-            out["proxied"] = {str(k): int(v) for k, v in counts.items()}
-        if guard is not None:
-            out["forbidden"] = [str(x)[:300] for x in fired[:20]]
-            out["unarmed"] = [str(x)[:200] for x in unarmed[:20]]
-            out["guard_seconds"] = float(spent)
-    line = mark + w["_json"].dumps(w["encode"](out), separators=(",", ":"), allow_nan=False) + mark
-    sys.stdout.write(line + "\n")
-    sys.stdout.flush()
-'''
-
-
 def kernel_source():
-    """The kernel-side code (wire format, tripwire, ``__ag_call``) sent with the first check.
+    """The kernel-side code sent with the first check: the wire format and the tripwire (as
+    dicts ``__ag_wire``, ``__ag_trip``), then :mod:`autograder.kernel_caller` verbatim.
 
-    :func:`autograder.job.run_locally` executes this same text in-process, so the contract
-    tests exercise the caller that students' functions meet in the kernel.
+    :func:`run_locally` executes this same text in-process, so the contract tests exercise
+    the caller that students' functions meet in the kernel.
     """
-    return _PRELUDE % {"src": WIRE_SRC, "trip": TRIPWIRE_SRC} + _CALL
+    return _PRELUDE % {"src": WIRE_SRC, "trip": TRIPWIRE_SRC} + CALLER_SRC
+
+
+def new_mark() -> str:
+    """A fresh marker for one submission's result lines (the student cannot guess it)."""
+    return "@@AG-%s@@" % secrets.token_hex(8)
 
 
 def harness_cells(calls, mark):
@@ -235,3 +149,41 @@ def parse_request(prompt, mark):
     if not isinstance(dep, str) or not isinstance(args, list) or not isinstance(kwargs, dict):
         return None
     return dep, tuple(args), kwargs
+
+
+def _local_name(name):
+    # in the kernel the notebook is ``__main__``; in-process the reference is its own module
+    return "__main__." + name.split(".", 1)[1] if name.startswith("reference_") and "." in name else name
+
+
+def run_locally(fn, cases, name=None, forbid=()):
+    """Call ``fn`` on each case in this process through the very kernel-side caller that the
+    grader sends into the student's kernel (:func:`kernel_source`).
+
+    Returns ``(status, results, fired)``: the caller's status (``ok``, ``missing``,
+    ``not-callable``), its per-case results and the forbidden calls its run-time guard saw.
+    For tests and tools only (``tests/test_checks.py``): student code is never run this
+    way by the grader.
+    """
+    name = name or getattr(fn, "__name__", "f")
+    mark = new_mark()
+    namespace = {"__name__": "__main__", name: fn}
+    exec(compile(kernel_source(), "<autograder harness>", "exec"), namespace)
+    cases = list(cases)
+    out = io.StringIO()
+    # the caller switches tracing off, as it must in the kernel; the test process keeps its own
+    trace, profile = sys.gettrace(), sys.getprofile()
+    try:
+        with contextlib.redirect_stdout(out):
+            namespace["__ag_call"](name, wire.dumps(cases), mark, tuple(forbid))
+    finally:
+        sys.settrace(trace)
+        sys.setprofile(profile)
+    text = out.getvalue()
+    status, results = parse(text, mark, len(cases))
+    if status == "ok":
+        for r in results:
+            if "raised" in r:
+                r["raised"] = [_local_name(n) for n in r["raised"]]
+    fired, _unarmed = parse_guard(text, mark)
+    return status, results, fired

@@ -1,31 +1,44 @@
-"""Grade one (student, chapter) submission: runs in a worker process.
+"""Grade one (student, chapter) submission: runs in a worker process (a pool process or a Dask task).
 
-Everything returned is plain data (a dict), so the main process can write the
-gradebook, the state file and the reports; workers write only their own
-autograded notebook and a scratch directory they delete.
+:func:`grade_one` takes a :class:`~autograder.records.Task` and returns plain data (the dict form
+of a :class:`~autograder.records.SubmissionResult`), so the main process can write the gradebook,
+the state file and the reports; workers write only their own autograded notebook and a scratch
+directory they delete.  The steps of :func:`_grade`, in order:
+
+1. read the chapter's source notebook and declare its autograded exercises;
+2. load the author's side (release, checks, reference);
+3. read the submission strictly and restore its locked cells;
+4. plan the checks: per-exercise seed, cases and expected values (:mod:`autograder.trusted`);
+5. the static scan for forbidden calls (:mod:`autograder.scanner`), the early signal;
+6. run notebook and checks in the sandbox, past kernel deaths (:mod:`autograder.execute`);
+7. judge each exercise: on its own, with the reference of failed dependencies, forbidden calls;
+8. write the annotated, autograded notebook.
 """
 from __future__ import annotations
 
 import copy
-import hashlib
+import dataclasses
 import os
 import pathlib
-import secrets
 import shutil
 import tempfile
 import time
 import traceback
 
 import nbformat
-import numpy as np
 
-from . import harness, notebook, reference, sandbox, wire
-from .records import CellStatus, CheckErrorKind, Event, EventKind, Status, add_event
+from . import harness, notebook, reference, sandbox, scanner, trusted
+from .notebook import nb_meta
+from .records import (CellStatus, CheckErrorKind, Event, EventKind, ExerciseResult, Status, SubmissionResult,
+                      Task)
+from .trusted import PlannedCheck
 
 WEAK_TEST = "the notebook's own test passed but the trusted check failed"
 MAX_EXTRA_FILES = 50
 MAX_KERNEL_RESTARTS = 2
 MAX_EXTRA_BYTES = 50 * 1024 * 1024
+HOME = "/home/student"
+KERNEL_DIED_TEXT = "the kernel died in this cell (it was skipped when grading)"
 
 _SLOT = {"uid": sandbox.BASE_UID}
 
@@ -34,70 +47,169 @@ def set_slot(slot: int):
     _SLOT["uid"] = sandbox.BASE_UID + int(slot)
 
 
-def derive_seed(run_seed: str, *parts: str) -> int:
-    h = hashlib.sha256(("\x1f".join((run_seed,) + tuple(parts))).encode()).digest()
-    return int.from_bytes(h[:16], "little")
+def grade_one(task: Task | dict) -> dict:
+    """Grade one submission; never raises (a failure is a result with a status).
+
+    ``task`` is a :class:`Task` or its dict form (:meth:`Task.from_dict`).
+    """
+    t0 = time.monotonic()
+    raw = task.as_dict() if isinstance(task, Task) else task
+    res = SubmissionResult(raw["student"], raw["chapter"], sha256=raw.get("sha256", ""))
+    try:
+        _grade(task if isinstance(task, Task) else Task.from_dict(task), res)
+    except notebook.Ungradeable as exc:
+        res.status = Status.UNGRADEABLE
+        res.reason = str(exc)
+    except Exception as exc:  # noqa: BLE001  - a grader fault must not stop the class
+        res.status = Status.ERROR
+        res.reason = "grader error: %s: %s" % (type(exc).__name__, exc)
+        res.traceback = traceback.format_exc()[-3000:]
+    res.seconds = round(time.monotonic() - t0, 3)
+    if res.status != Status.GRADED:
+        res.score = 0.0
+    return res.as_dict()
 
 
-def _exc_name(t):
-    mod = t.__module__
-    if mod == "__main__" or mod.startswith("reference_"):
-        mod = "<notebook>"
-    return mod + "." + t.__qualname__
+def _grade(task: Task, res: SubmissionResult) -> None:
+    source = _read_source(task)
+    _declare_exercises(source, res)
+    chapter = _load_chapter(task, source)
+    nb = _read_and_restore(task, chapter, res)
+    plan = _plan_checks(task, chapter, res)
+    static = _static_scan(nb, chapter, plan, res)
+    mark = harness.new_mark()
+    run_nb, run = _run_in_sandbox(task, nb, plan, chapter.reference, mark, res)
+    _judge_exercises(task, run_nb, run, plan, static, mark, res)
+    # whether the anomalies are tampering is decided by autograder.verdict.classify
+    res.score = float(sum(c.points for c in res.cells.values()))
+    _write_autograded(task, run_nb, res)
 
 
-def expected_results(check, ref, seed):
-    """(cases wire text, list of expected outcomes) for one check and seed."""
-    rng = np.random.default_rng(seed)
-    cases = check.draw(rng)
-    text = wire.dumps(cases)
-    fn = getattr(ref, check.function, None)
-    if fn is None:
-        raise RuntimeError("the reference solution has no function %r" % check.function)
-    expected = []
-    for args in wire.loads(text):
-        try:
-            value = fn(*args)
-        except Exception as exc:  # noqa: BLE001
-            expected.append(("raise", _exc_name(type(exc)), str(exc)))
+# ------------------------------------------------------------------ 1-3: the author's side, the submission
+@dataclasses.dataclass(frozen=True)
+class _Chapter:
+    """What the author wrote for one chapter."""
+    source: nbformat.NotebookNode
+    release: nbformat.NotebookNode | None      # the students' copy, when it is in the release folder
+    checks: dict                               # grade id -> autograder.checks.Check
+    reference: object                          # the reference solution, as a module
+
+    def authors(self) -> scanner.AuthorCells:
+        return scanner.AuthorCells(self.source, *([self.release] if self.release is not None else []))
+
+
+def _notebook_in(folder, chapter: str) -> pathlib.Path:
+    return pathlib.Path(folder) / chapter / ("%s.ipynb" % chapter)
+
+
+def _read_source(task: Task):
+    return nbformat.read(str(_notebook_in(task.solutions_dir, task.chapter)), as_version=4)
+
+
+def _points(cell) -> float:
+    return float(nb_meta(cell).get("points", 0) or 0)
+
+
+def _declare_exercises(source, res: SubmissionResult) -> None:
+    graded = [c for c in source.cells if nb_meta(c).get("grade")]
+    autograded = [c for c in graded if not nb_meta(c).get("solution")]
+    res.max_score = float(sum(_points(c) for c in autograded))
+    # written answers (graded and solution cells) are graded by hand in the formgrader
+    res.manual_max = float(sum(_points(c) for c in graded if nb_meta(c).get("solution")))
+    for c in autograded:
+        res.cells[nb_meta(c)["grade_id"]] = ExerciseResult(max_points=_points(c))
+
+
+def _load_chapter(task: Task, source) -> _Chapter:
+    sdir = pathlib.Path(task.solutions_dir)
+    release_path = _notebook_in(task.release_dir or "", task.chapter)
+    release = nbformat.read(str(release_path), as_version=4) if release_path.is_file() else None
+    checks = {c.grade_id: c for c in reference.load_checks(task.chapter, sdir)}
+    return _Chapter(source, release, checks, reference.load(task.chapter, sdir))
+
+
+def _read_and_restore(task: Task, chapter: _Chapter, res: SubmissionResult):
+    submitted, notes = notebook.read_submission(pathlib.Path(task.notebook))
+    res.notes += notes
+    nb, anomalies = notebook.restore(submitted, chapter.source, chapter.release)
+    res.anomalies = [a.text for a in anomalies]
+    res.anomaly_records = [a.as_dict() for a in anomalies]
+    return nb
+
+
+# ------------------------------------------------------------------ 4-5: plan the checks, scan
+def _plan_checks(task: Task, chapter: _Chapter, res: SubmissionResult) -> dict[str, PlannedCheck]:
+    plan = {}
+    for gid, cell in res.cells.items():
+        check = chapter.checks.get(gid)
+        if check is None:
+            cell.message = "no trusted check is declared for %s: not autograded (tell the instructor)" % gid
+            res.add_event(Event(EventKind.NO_CHECK, "no trusted check for %s" % gid))
             continue
-        expected.append(("value", wire.loads(wire.dumps(value)), None))
-    return text, wire.loads(text), expected
+        cell.function = check.function
+        seed = trusted.derive_seed(task.seed, task.student, task.chapter, gid)
+        plan[gid] = PlannedCheck.plan(check, chapter.reference, seed)
+    return plan
 
 
-def _describe_args(args):
-    from .checks import short
-    return ", ".join(short(a, 80) for a in args)
+def _hit_label(name: str, where: list[str]) -> str:
+    return "%s (%s)" % (name, ", ".join(where))
 
 
-def judge(check, cases, expected, status, results):
-    """Compare the kernel's results with the expected ones: (ok, message)."""
-    if status == "missing":
-        return False, "function %s is not defined in the notebook" % check.function
-    if status == "not-callable":
-        return False, "%s is a %s, not a function" % (check.function, results)
-    for i, (args, exp, got) in enumerate(zip(cases, expected, results)):
-        where = "case %d of %d (%s)" % (i + 1, len(cases), _describe_args(args))
-        kind, value, _msg = exp
-        if kind == "raise":
-            raised = [("<notebook>." + n[len("__main__."):]) if n.startswith("__main__.") else n
-                      for n in got.get("raised", [])]
-            if "raised" in got and value in raised:
-                continue
-            if "raised" in got:
-                return False, "%s: expected %s to be raised, got %s: %s" % (
-                    where, value.split(".")[-1], raised[0].split(".")[-1] if raised else "?", got.get("msg", ""))
-            return False, "%s: expected %s to be raised (degenerate input), but the function returned" % (
-                where, value.split(".")[-1])
-        if "raised" in got:
-            names = got["raised"]
-            return False, "%s: raised %s: %s" % (where, names[0].split(".")[-1] if names else "?", got.get("msg", ""))
-        if "unencodable" in got:
-            return False, "%s: returned a value that is not plain data (%s)" % (where, got["unencodable"])
-        ok, msg = check.compare(value, got["value"], args)
-        if not ok:
-            return False, "%s: %s" % (where, msg)
-    return True, "passed on %d inputs drawn for this grading run" % len(cases)
+def _static_scan(nb, chapter: _Chapter, plan, res: SubmissionResult) -> dict[str, dict[str, list[str]]]:
+    """{grade id: {forbidden name: [where]}}; the run-time guard in the sandbox decides
+    (:mod:`autograder.tripwire`), this scan is the early signal and the fallback."""
+    authors = chapter.authors()
+    hits = {}
+    for gid, planned in plan.items():
+        found = scanner.forbidden_hits(nb, authors, planned.check.forbid, function=planned.check.function)
+        if found:
+            hits[gid] = found
+            res.cells[gid].forbidden_static = [_hit_label(name, where) for name, where in found.items()]
+    return hits
+
+
+# ------------------------------------------------------------------ 6: run in the sandbox
+@dataclasses.dataclass
+class _Kernel:
+    """What every sandboxed run of one submission shares."""
+    task: Task
+    work: pathlib.Path
+    files: list                                 # copy-in list [(host path, path in the sandbox)]
+    mark: str
+    proxies: trusted.DependencyProxies | None
+
+    def run(self, nb, calls, skip):
+        followup, answer = (self.proxies.followup, self.proxies.answer) if self.proxies else (None, None)
+        # _run keeps its dict argument: it is the seam with autograder.execute
+        return _run(nb, harness.harness_cells(calls, self.mark), self.work, sandbox.Limits(**self.task.limits),
+                    [tuple(b) for b in self.task.binds], self.files, self.task.as_dict(), skip=skip,
+                    followup=followup, stdin=answer)
+
+
+def _run_in_sandbox(task: Task, nb, plan, ref, mark, res: SubmissionResult):
+    """Execute the notebook, then the checks, in the sandbox: (executed notebook, execute.Run)."""
+    proxies = trusted.DependencyProxies(plan, ref, mark, task.proxy_cap) if task.proxies else None
+    work = pathlib.Path(tempfile.mkdtemp(prefix="ag-%s-" % task.chapter, dir=task.scratch))
+    try:
+        os.chmod(work, 0o711)
+        kernel = _Kernel(task, work, _copy_in(task, work, res), mark, proxies)
+        calls = [p.call for p in plan.values()]
+        run_nb, run, skip = _run_past_kernel_deaths(kernel, nb, calls, res)
+        _rerun_checks_after_death(kernel, nb, calls, run, skip, res)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return run_nb, run
+
+
+def _copy_in(task: Task, work: pathlib.Path, res: SubmissionResult) -> list:
+    sub = pathlib.Path(task.notebook)
+    files, notes = _files_for(sub.parent, sub.name, HOME, task.chapter)
+    res.notes += notes
+    if not task.sandboxed:
+        for src, _dest in files:   # unsandboxed: the kernel's cwd is the scratch folder
+            shutil.copy(src, work / os.path.basename(src))
+    return files
 
 
 def _files_for(sub_dir: pathlib.Path, nb_name: str, home: str, chapter: str):
@@ -119,208 +231,171 @@ def _files_for(sub_dir: pathlib.Path, nb_name: str, home: str, chapter: str):
     return files, notes
 
 
-def grade_one(spec: dict) -> dict:
-    """Grade one submission; never raises (a failure is a result with a status)."""
-    t0 = time.monotonic()
-    res = {"student": spec["student"], "chapter": spec["chapter"], "status": Status.GRADED,
-           "reason": "", "cells": {}, "anomalies": [], "events": [], "run_events": [], "notes": [],
-           "score": 0.0, "max_score": 0.0, "tampering": [], "weak_tests": [], "sha256": spec.get("sha256", "")}
-    try:
-        _grade(spec, res)
-    except notebook.Ungradeable as exc:
-        res["status"] = Status.UNGRADEABLE
-        res["reason"] = str(exc)
-    except Exception as exc:  # noqa: BLE001  - a grader fault must not stop the class
-        res["status"] = Status.ERROR
-        res["reason"] = "grader error: %s: %s" % (type(exc).__name__, exc)
-        res["traceback"] = traceback.format_exc()[-3000:]
-    res["seconds"] = round(time.monotonic() - t0, 3)
-    if res["status"] != Status.GRADED:
-        res["score"] = 0.0
-    return res
-
-
-def _grade(spec, res):
-    chapter, student = spec["chapter"], spec["student"]
-    sdir = pathlib.Path(spec["solutions_dir"])
-    limits = sandbox.Limits(**spec["limits"])
-    src_nb = nbformat.read(str(sdir / chapter / ("%s.ipynb" % chapter)), as_version=4)
-    grade_cells = [c for c in src_nb.cells if notebook.nb_meta(c).get("grade")
-                   and not notebook.nb_meta(c).get("solution")]
-    res["max_score"] = float(sum(float(notebook.nb_meta(c).get("points", 0) or 0) for c in grade_cells))
-    # written answers (graded and solution cells) are graded by hand in the formgrader
-    res["manual_max"] = float(sum(float(notebook.nb_meta(c).get("points", 0) or 0) for c in src_nb.cells
-                                  if notebook.nb_meta(c).get("grade") and notebook.nb_meta(c).get("solution")))
-    for c in grade_cells:
-        m = notebook.nb_meta(c)
-        res["cells"][m["grade_id"]] = {"points": 0.0, "max_points": float(m.get("points", 0) or 0),
-                                       "trusted": False, "own_test": None, "message": "", "function": None}
-    checks = {c.grade_id: c for c in reference.load_checks(chapter, sdir)}
-    ref = reference.load(chapter, sdir)
-
-    sub_path = pathlib.Path(spec["notebook"])
-    sub_nb, notes = notebook.read_submission(sub_path)
-    res["notes"] += notes
-    release = pathlib.Path(spec.get("release_dir") or "") / chapter / ("%s.ipynb" % chapter)
-    rel_nb = nbformat.read(str(release), as_version=4) if release.is_file() else None
-    nb, anomalies = notebook.restore(sub_nb, src_nb, rel_nb)
-    res["anomalies"] = [a.text for a in anomalies]
-    res["anomaly_records"] = [a.as_dict() for a in anomalies]
-    authors = [src_nb] + ([rel_nb] if rel_nb is not None else [])
-    author_src = notebook.author_sources(*authors)
-
-    calls, per_check = [], {}
-    for gid, cell in res["cells"].items():
-        check = checks.get(gid)
-        if check is None:
-            cell["message"] = "no trusted check is declared for %s: not autograded (tell the instructor)" % gid
-            add_event(res, Event(EventKind.NO_CHECK, "no trusted check for %s" % gid))
-            continue
-        cell["function"] = check.function
-        seed = derive_seed(spec["seed"], student, chapter, gid)
-        text, cases, expected = expected_results(check, ref, seed)
-        per_check[gid] = (check, cases, expected)
-        calls.append((gid, check.function, text, tuple(check.forbid)))
-    # the static scan is the early signal (the same scan as the student's visible test);
-    # the run-time guard in the sandbox decides (see autograder.tripwire)
-    for gid, (check, _c, _e) in per_check.items():
-        hits = notebook.forbidden_hits(nb, author_src, check.forbid, function=check.function)
-        if hits:
-            res["cells"][gid]["forbidden_static"] = ["%s (%s)" % (f, ", ".join(w)) for f, w in hits.items()]
-
-    mark = "@@AG-%s@@" % secrets.token_hex(8)
-    followup, answer, proxy_runs = _dependency_proxies(spec, per_check, calls, ref, mark)
-    work = pathlib.Path(tempfile.mkdtemp(prefix="ag-%s-" % chapter, dir=spec.get("scratch")))
-    try:
-        os.chmod(work, 0o711)
-        home = "/home/student"
-        files, fnotes = _files_for(sub_path.parent, sub_path.name, home, chapter)
-        res["notes"] += fnotes
-        if not spec.get("sandboxed", True):
-            for src, _dest in files:   # unsandboxed: the kernel's cwd is the scratch folder
-                shutil.copy(src, work / os.path.basename(src))
-        binds = [tuple(b) for b in spec["binds"]]
-        skip = set()
-        for attempt in range(MAX_KERNEL_RESTARTS + 1):
-            run_nb = copy.deepcopy(nb)
-            proxy_runs.clear()
-            run = _run(run_nb, harness.harness_cells(calls, mark), work, limits, binds, files, spec, skip=skip,
-                       followup=followup, stdin=answer)
-            died = run.kernel_died_at
-            if died is None or attempt == MAX_KERNEL_RESTARTS:
-                break
-            # the kernel died in the notebook: report it, then run the notebook again in a
-            # fresh kernel without the fatal cell, so the functions can still be checked
-            skip.add(died)
-            for event in run.events:
-                add_event(res, event)
-            add_event(res, Event(EventKind.NOTEBOOK_RERUN,
-                                 "re-ran the notebook in a fresh kernel without cell %d" % died, died))
-            res.setdefault("kernel_died", died)
-        for i in sorted(skip):
-            run_nb.cells[i].outputs = [nbformat.v4.new_output(
-                "error", ename="KernelDied", evalue="the kernel died in this cell (it was skipped when grading)",
-                traceback=["the kernel died in this cell (it was skipped when grading)"])]
+def _run_past_kernel_deaths(kernel: _Kernel, nb, calls, res: SubmissionResult):
+    """(executed notebook, run, skipped cells).  A notebook cell that kills the kernel is reported,
+    then the notebook runs again in a fresh kernel without it, so the functions can still be checked."""
+    skip = set()
+    for attempt in range(MAX_KERNEL_RESTARTS + 1):
+        run_nb = copy.deepcopy(nb)
+        if kernel.proxies is not None:
+            kernel.proxies.reset()
+        run = kernel.run(run_nb, calls, skip)
+        died = run.kernel_died_at
+        if died is None or attempt == MAX_KERNEL_RESTARTS:
+            break
+        skip.add(died)
         for event in run.events:
-            add_event(res, event)
-        # a check that killed the kernel must not cost the checks after it
-        later = [gid for gid, e in run.harness_error.items() if e.kind == CheckErrorKind.KERNEL_DEAD_BEFORE]
-        if later and any(e.kind == CheckErrorKind.KERNEL_DIED for e in run.harness_error.values()):
-            add_event(res, Event(EventKind.CHECKS_RERUN, "the kernel died during a trusted check; %s ran in a fresh "
-                                 "kernel" % ", ".join(later)))
-            again = [c for c in calls if c[0] in later]
-            run3 = _run(copy.deepcopy(nb), harness.harness_cells(again, mark), work, limits, binds, files, spec,
-                        skip=skip, followup=followup, stdin=answer)
-            for gid in later:
-                for key in (gid, gid + "@ref"):
-                    if key in run3.harness:
-                        run.harness[key] = run3.harness.get(key)
-                    run.harness_error.pop(key, None)
-                    if key in run3.harness_error:
-                        run.harness_error[key] = run3.harness_error[key]
-    finally:
-        shutil.rmtree(work, ignore_errors=True)
+            res.add_event(event)
+        res.add_event(Event(EventKind.NOTEBOOK_RERUN, "re-ran the notebook in a fresh kernel without cell %d" % died,
+                            died))
+        if res.kernel_died is None:
+            res.kernel_died = died
+    for i in sorted(skip):
+        run_nb.cells[i].outputs = [nbformat.v4.new_output("error", ename="KernelDied", evalue=KERNEL_DIED_TEXT,
+                                                          traceback=[KERNEL_DIED_TEXT])]
+    for event in run.events:
+        res.add_event(event)
+    return run_nb, run, skip
 
-    # decide every graded cell
-    gid_cells = {notebook.nb_meta(c).get("grade_id"): c for c in run_nb.cells if notebook.nb_meta(c).get("grade_id")}
-    for gid, cell in res["cells"].items():
-        nbcell = gid_cells.get(gid)
-        if nbcell is not None and nbcell.cell_type == "code":
-            idx = run_nb.cells.index(nbcell)
-            st = run.cell_status.get(idx, CellStatus.NOT_RUN)
-            cell["own_test"] = st == CellStatus.OK
-        if gid not in per_check:
+
+def _rerun_checks_after_death(kernel: _Kernel, nb, calls, run, skip, res: SubmissionResult) -> None:
+    """A check that killed the kernel must not cost the checks after it: they run in a fresh kernel."""
+    later = [gid for gid, e in run.harness_error.items() if e.kind == CheckErrorKind.KERNEL_DEAD_BEFORE]
+    if not later or not any(e.kind == CheckErrorKind.KERNEL_DIED for e in run.harness_error.values()):
+        return
+    res.add_event(Event(EventKind.CHECKS_RERUN, "the kernel died during a trusted check; %s ran in a fresh "
+                        "kernel" % ", ".join(later)))
+    again = kernel.run(copy.deepcopy(nb), [c for c in calls if c[0] in later], skip)
+    for gid in later:
+        for key in (gid, gid + "@ref"):
+            if key in again.harness:
+                run.harness[key] = again.harness.get(key)
+            run.harness_error.pop(key, None)
+            if key in again.harness_error:
+                run.harness_error[key] = again.harness_error[key]
+
+
+# ------------------------------------------------------------------ 7-8: judge, annotate, write
+def _judge_exercises(task: Task, run_nb, run, plan, static, mark, res: SubmissionResult) -> None:
+    code_cells = {nb_meta(c)["grade_id"]: (i, c) for i, c in enumerate(run_nb.cells)
+                  if nb_meta(c).get("grade_id") and c.cell_type == "code"}
+    for gid, cell in res.cells.items():
+        idx, nbcell = code_cells.get(gid, (None, None))
+        if nbcell is not None:
+            cell.own_test = run.cell_status.get(idx, CellStatus.NOT_RUN) == CellStatus.OK
+        if gid not in plan:
             continue
-        check, cases, expected = per_check[gid]
-        fired, unarmed = harness.parse_guard(run.harness.get(gid) or "", mark)
-        if check.forbid:
-            cell["guard_seconds"] = round(harness.parse_guard_seconds(run.harness.get(gid) or "", mark), 4)
-        if (gid + "@ref") in run.check_seconds:
-            cell["proxy_seconds"] = round(run.check_seconds[gid + "@ref"], 3)
-        static = cell.get("forbidden_static", [])
-        # a forbidden name the guard could not arm (not importable in the kernel) falls back
-        # on the static scan
-        fallback = [h for h in static if h.split(" (")[0] in unarmed]
-        if fired or fallback:
-            cell["forbidden"] = fired + fallback
-        error = run.harness_error.get(gid) or run.harness_error.get(gid + "@ref")
-        if error is not None:
-            cell["check_error"] = str(error.kind)
-        if gid in run.harness_error:
-            ok, msg = False, run.harness_error[gid].message
-        else:
-            try:
-                status, results = harness.parse(run.harness.get(gid), mark, len(cases))
-                ok, msg = judge(check, cases, expected, status, results)
-            except harness.HarnessError as exc:
-                ok, msg = False, str(exc)
-        if cell.get("forbidden"):
-            ok, msg = False, "uses a forbidden call: %s. This exercise asks you to implement it yourself." % (
-                "; ".join(cell["forbidden"]))
-        elif static and ok:
-            msg += " (the static scan sees %s, but the function did not call it when checked)" % "; ".join(static)
-        credit = 1.0 if ok else 0.0
-        if not ok and (gid + "@ref") in run.harness:
-            ok2, msg2, used, fired2 = _judge_with_reference(check, cases, expected, run, gid, mark)
-            if used and not fired2:
-                cell["on_its_own"] = False
-                cell["with_reference"] = used
-                names = ", ".join("`%s`" % u for u in used)
-                if ok2:
-                    credit = _policy(spec)
-                    cell["passes_with_reference"] = True
-                    if cell.get("forbidden"):   # the forbidden call was in the dependency
-                        cell["forbidden_in_dependency"] = cell.pop("forbidden")
-                    msg = ("fails on its own but passes with the reference %s (%s): the mistake is in %s. "
-                           "On its own: %s") % (
-                        names, {1.0: "full credit", 0.0: "no credit"}.get(credit, "%g%% credit" % (100 * credit)),
-                        "that function" if len(used) == 1 else "those functions", msg)
-                else:
-                    msg = "fails on its own, and with the reference %s too: %s" % (names, msg2)
-            elif fired2:
-                cell["forbidden"] = fired2
-                msg = "uses a forbidden call: %s. This exercise asks you to implement it yourself." % "; ".join(fired2)
-        ok = ok or bool(cell.get("passes_with_reference"))
-        cell["trusted"] = bool(ok)
-        cell["message"] = msg
-        cell["points"] = cell["max_points"] * credit
-        if cell["own_test"] and not ok and not cell.get("forbidden"):
-            res["weak_tests"].append("%s: %s (%s)" % (gid, WEAK_TEST, msg[:200]))
-        # annotate the autograded notebook
-        if nbcell is not None and nbcell.cell_type == "code":
-            nbcell.outputs.append(nbformat.v4.new_output(
-                "stream", name="stdout" if ok else "stderr",
-                text="\n[trusted check %s] %s: %s\n" % (
-                    gid, "PASSED WITH THE REFERENCE" if cell.get("passes_with_reference")
-                    else "PASSED" if ok else "FAILED", msg)))
-    # whether the anomalies are tampering is decided by autograder.verdict.classify
-    res["score"] = float(sum(c["points"] for c in res["cells"].values()))
-    if spec.get("autograded_dir"):
-        out = pathlib.Path(spec["autograded_dir"]) / student / chapter
-        out.mkdir(parents=True, exist_ok=True)
-        run_nb.metadata.setdefault("autograder", {})
-        nbformat.write(run_nb, str(out / ("%s.ipynb" % chapter)))
-        res["autograded"] = str(out / ("%s.ipynb" % chapter))
+        ok = _judge_exercise(task, cell, plan[gid], run, static.get(gid, {}), mark)
+        if cell.own_test and not ok and not cell.forbidden:
+            res.weak_tests.append("%s: %s (%s)" % (gid, WEAK_TEST, cell.message[:200]))
+        if nbcell is not None:
+            _annotate(nbcell, gid, cell, ok)
+
+
+def _forbidden_message(calls: list[str]) -> str:
+    return "uses a forbidden call: %s. This exercise asks you to implement it yourself." % "; ".join(calls)
+
+
+def _judge_exercise(task: Task, cell: ExerciseResult, planned: PlannedCheck, run, static_hits, mark) -> bool:
+    """Decide one exercise's points and message; whether its check passed."""
+    gid = planned.grade_id
+    _record_guard(cell, planned, run, static_hits, mark)
+    error = run.harness_error.get(gid) or run.harness_error.get(gid + "@ref")
+    if error is not None:
+        cell.check_error = str(error.kind)
+    if gid in run.harness_error:
+        ok, msg = False, run.harness_error[gid].message
+    else:
+        ok, msg = trusted.judge_output(planned, run.harness.get(gid), mark)
+    if cell.forbidden:
+        ok, msg = False, _forbidden_message(cell.forbidden)
+    elif cell.forbidden_static and ok:
+        msg += " (the static scan sees %s, but the function did not call it when checked)" % "; ".join(
+            cell.forbidden_static)
+    credit = 1.0 if ok else 0.0
+    if not ok and (gid + "@ref") in run.harness:
+        msg, credit = _judge_with_dependencies(task, cell, planned, run, mark, msg)
+    ok = ok or bool(cell.passes_with_reference)
+    cell.trusted, cell.message, cell.points = bool(ok), msg, cell.max_points * credit
+    return ok
+
+
+def _record_guard(cell: ExerciseResult, planned: PlannedCheck, run, static_hits, mark) -> None:
+    """The run-time guard's findings and timings; a forbidden name it could not arm (not
+    importable in the kernel) falls back on the static scan."""
+    gid = planned.grade_id
+    text = run.harness.get(gid) or ""
+    fired, unarmed = harness.parse_guard(text, mark)
+    if planned.check.forbid:
+        cell.guard_seconds = round(harness.parse_guard_seconds(text, mark), 4)
+    if (gid + "@ref") in run.check_seconds:
+        cell.proxy_seconds = round(run.check_seconds[gid + "@ref"], 3)
+    fallback = [_hit_label(name, where) for name, where in static_hits.items() if name in unarmed]
+    if fired or fallback:
+        cell.forbidden = fired + fallback
+
+
+def _credit_words(credit: float) -> str:
+    return {1.0: "full credit", 0.0: "no credit"}.get(credit, "%g%% credit" % (100 * credit))
+
+
+def _judge_with_dependencies(task: Task, cell: ExerciseResult, planned: PlannedCheck, run, mark, msg):
+    """(message, credit) of a failed exercise checked again with the reference of its failed
+    dependencies (:class:`autograder.trusted.DependencyProxies`)."""
+    ok2, msg2, used, fired2 = _judge_with_reference(planned, run, mark)
+    if used and not fired2:
+        cell.on_its_own = False
+        cell.with_reference = used
+        names = ", ".join("`%s`" % u for u in used)
+        if not ok2:
+            return "fails on its own, and with the reference %s too: %s" % (names, msg2), 0.0
+        credit = _policy(task)
+        cell.passes_with_reference = True
+        if cell.forbidden:   # the forbidden call was in the dependency
+            cell.forbidden_in_dependency, cell.forbidden = cell.forbidden, None
+        return ("fails on its own but passes with the reference %s (%s): the mistake is in %s. On its own: %s" % (
+            names, _credit_words(credit), "that function" if len(used) == 1 else "those functions", msg)), credit
+    if fired2:
+        cell.forbidden = fired2
+        return _forbidden_message(fired2), 0.0
+    return msg, 0.0
+
+
+def _judge_with_reference(planned: PlannedCheck, run, mark):
+    """(ok, message, dependencies actually answered by the reference, forbidden calls fired)."""
+    key = planned.grade_id + "@ref"
+    text = run.harness.get(key)
+    if key in run.harness_error or not text:
+        error = run.harness_error.get(key)
+        return False, error.message if error is not None else "no result", [], []
+    used = sorted(d for d, n in harness.parse_proxied(text, mark).items() if n > 0)
+    fired, _u = harness.parse_guard(text, mark)
+    ok, msg = trusted.judge_output(planned, text, mark)
+    return ok, msg, used, fired
+
+
+def _annotate(nbcell, gid: str, cell: ExerciseResult, ok: bool) -> None:
+    verdict = "PASSED WITH THE REFERENCE" if cell.passes_with_reference else "PASSED" if ok else "FAILED"
+    nbcell.outputs.append(nbformat.v4.new_output("stream", name="stdout" if ok else "stderr",
+                                                 text="\n[trusted check %s] %s: %s\n" % (gid, verdict, cell.message)))
+
+
+def _write_autograded(task: Task, run_nb, res: SubmissionResult) -> None:
+    if not task.autograded_dir:
+        return
+    out = pathlib.Path(task.autograded_dir) / task.student / task.chapter
+    out.mkdir(parents=True, exist_ok=True)
+    run_nb.metadata.setdefault("autograder", {})
+    path = out / ("%s.ipynb" % task.chapter)
+    nbformat.write(run_nb, str(path))
+    res.autograded = str(path)
+
+
+def _policy(task) -> float:
+    """Credit of an exercise that passes only with the reference of the functions it calls
+    (``task``: a :class:`Task`, or a dict with its ``dependency_credit``)."""
+    value = task.dependency_credit if isinstance(task, Task) else task.get("dependency_credit", "full")
+    return trusted.credit_of(value)
 
 
 def _run(nb, hcells, work, limits, binds, files, spec, skip=(), followup=None, stdin=None):
@@ -332,150 +407,3 @@ def _run(nb, hcells, work, limits, binds, files, spec, skip=(), followup=None, s
                          cwd="/home/student/%s" % spec["chapter"], env=spec.get("kernel_env"),
                          followup=followup, stdin=stdin))
     return run
-
-
-PROXY_CAP = 500          # reference calls answered per proxied check
-CREDIT = {"full": 1.0, "partial": 0.5, "none": 0.0}
-
-
-def _policy(spec):
-    """Credit of an exercise that passes only with the reference of the functions it calls."""
-    v = spec.get("dependency_credit", "full")
-    if isinstance(v, str) and v in CREDIT:
-        return CREDIT[v]
-    return min(1.0, max(0.0, float(v)))
-
-
-def _dependency_proxies(spec, per_check, calls, ref, mark):
-    """The followup and stdin handlers that judge each exercise on its own.
-
-    When a check fails and an earlier exercise's check (already recorded) failed too, the
-    check runs again with those earlier functions bound to proxies: each call is answered
-    by the reference, computed here in the grader from the call's plain-data arguments.
-    Only functions whose checks ran before are offered, so nothing a proxy reveals can
-    change a recorded score; the calls answered per check are capped.
-    """
-    order = [c[0] for c in calls]
-    texts = {c[0]: c[2] for c in calls}
-    verdict, allowed, served = {}, {}, {}
-    if not spec.get("proxies", True):
-        return None, None, served
-
-    def followup(key, text):
-        if key.endswith("@ref") or key not in per_check:
-            return None
-        check, cases, expected = per_check[key]
-        try:
-            status, results = harness.parse(text, mark, len(cases))
-            ok, _msg = judge(check, cases, expected, status, results)
-        except harness.HarnessError:
-            status, ok = "error", False
-        fired, _u = harness.parse_guard(text, mark)
-        verdict[key] = ok and not fired
-        if verdict[key] or status != "ok":
-            return None
-        deps = []
-        for g in order[:order.index(key)]:
-            fn = per_check[g][0].function
-            if verdict.get(g) is False and fn != check.function and fn not in deps:
-                deps.append(fn)
-        if not deps:
-            return None
-        allowed[key + "@ref"] = set(deps)
-        served[key + "@ref"] = 0
-        return key + "@ref", harness.proxied_cell(key, check.function, texts[key], mark, check.forbid, deps,
-                                                  spec.get("proxy_cap", PROXY_CAP))
-
-    def answer(key, prompt):
-        req = harness.parse_request(prompt, mark)
-        if req is None or key not in allowed or req[0] not in allowed[key]:
-            return wire.dumps({"raise": "RuntimeError", "msg": "no reference is offered for this call"})
-        served[key] += 1
-        if served[key] > spec.get("proxy_cap", PROXY_CAP):
-            return wire.dumps({"raise": "RuntimeError", "msg": "too many calls to the reference"})
-        dep, args, kwargs = req
-        fn = getattr(ref, dep, None)
-        if fn is None:
-            return wire.dumps({"raise": "RuntimeError", "msg": "the reference has no %s" % dep})
-        try:
-            value = fn(*args, **kwargs)
-        except Exception as exc:  # noqa: BLE001 - the reference's own error, passed on as data
-            return wire.dumps({"raise": _exc_name(type(exc)), "msg": str(exc)[:300]})
-        try:
-            return wire.dumps({"value": value})
-        except wire.WireError as exc:
-            return wire.dumps({"raise": "RuntimeError", "msg": "the reference returned %s" % exc})
-
-    return followup, answer, served
-
-
-def _judge_with_reference(check, cases, expected, run, gid, mark):
-    """(ok, message, dependencies actually answered by the reference, forbidden calls fired)."""
-    text = run.harness.get(gid + "@ref")
-    if gid + "@ref" in run.harness_error or not text:
-        error = run.harness_error.get(gid + "@ref")
-        return False, error.message if error is not None else "no result", [], []
-    used = sorted(d for d, n in harness.parse_proxied(text, mark).items() if n > 0)
-    fired, _u = harness.parse_guard(text, mark)
-    try:
-        status, results = harness.parse(text, mark, len(cases))
-        ok, msg = judge(check, cases, expected, status, results)
-    except harness.HarnessError as exc:
-        ok, msg = False, str(exc)
-    return ok, msg, used, fired
-
-
-def _local_name(name):
-    # in the kernel the notebook is ``__main__``; in-process the reference is its own module
-    return "__main__." + name.split(".", 1)[1] if name.startswith("reference_") and "." in name else name
-
-
-def run_locally(fn, cases, name=None, forbid=()):
-    """Call ``fn`` on each case in this process through the very kernel-side caller that the
-    grader sends into the student's kernel (:func:`autograder.harness.kernel_source`).
-
-    Returns ``(status, results, fired)``: the caller's status (``ok``, ``missing``,
-    ``not-callable``), its per-case results and the forbidden calls its run-time guard saw.
-    For tests and tools only (``tests/test_checks.py``): student code is never run this
-    way by the grader.
-    """
-    import contextlib
-    import io
-    import sys
-
-    name = name or getattr(fn, "__name__", "f")
-    mark = "@@AG-%s@@" % secrets.token_hex(8)
-    namespace = {"__name__": "__main__", name: fn}
-    exec(compile(harness.kernel_source(), "<autograder harness>", "exec"), namespace)
-    cases = list(cases)
-    out = io.StringIO()
-    # the caller switches tracing off, as it must in the kernel; the test process keeps its own
-    trace, profile = sys.gettrace(), sys.getprofile()
-    try:
-        with contextlib.redirect_stdout(out):
-            namespace["__ag_call"](name, wire.dumps(cases), mark, tuple(forbid))
-    finally:
-        sys.settrace(trace)
-        sys.setprofile(profile)
-    text = out.getvalue()
-    status, results = harness.parse(text, mark, len(cases))
-    if status == "ok":
-        for r in results:
-            if "raised" in r:
-                r["raised"] = [_local_name(n) for n in r["raised"]]
-    fired, _unarmed = harness.parse_guard(text, mark)
-    return status, results, fired
-
-
-def check_against(check, ref, fn, seed=0):
-    """Judge ``fn`` against the reference on the check's cases for ``seed``: (ok, message).
-
-    As in the grader: the function is called by the kernel-side caller under the check's
-    run-time guard, and a forbidden call fails the check.
-    """
-    _text, cases, expected = expected_results(check, ref, seed)
-    status, results, fired = run_locally(fn, cases, check.function, check.forbid)
-    ok, msg = judge(check, cases, expected, status, results)
-    if fired:
-        return False, "uses a forbidden call: %s" % "; ".join(fired)
-    return ok, msg

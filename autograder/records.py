@@ -110,3 +110,115 @@ class Anomaly:
     @classmethod
     def from_dict(cls, d: dict) -> Anomaly:
         return cls(AnomalyKind(d["kind"]), d["text"], d.get("grade_id"))
+
+
+# ------------------------------------------------------------------ one submission's plan and result
+@dataclasses.dataclass(frozen=True)
+class Task:
+    """The plan of one submission, built by the main process and sent to a worker (plain data).
+
+    ``seed`` is the run's secret seed joined with the notebook's sha256; the per-check seeds are
+    derived from it in the worker (:func:`autograder.trusted.derive_seed`).
+    """
+    student: str
+    chapter: str
+    notebook: str                    # path of the submitted notebook
+    sha256: str
+    seed: str
+    solutions_dir: str
+    release_dir: str
+    limits: dict                     # autograder.sandbox.Limits as a dict
+    binds: list                      # read-only binds of the sandbox: [(host, inside), ...]
+    kernel_env: dict | None = None
+    autograded_dir: str | None = None
+    sandboxed: bool = True
+    dependency_credit: str | float = "full"
+    proxies: bool = True
+    scratch: str | None = None       # parent folder of the worker's scratch directory
+    proxy_cap: int = 500             # reference calls answered per proxied check
+
+    @classmethod
+    def from_dict(cls, d: dict) -> Task:
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(d) - names)
+        if unknown:
+            # a key nothing reads is a plan the worker would silently ignore
+            raise ValueError("unknown task field(s): %s" % ", ".join(unknown))
+        return cls(**d)
+
+    def as_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+def _without_absent(d: dict) -> dict:
+    return {k: v for k, v in d.items() if v is not None}
+
+
+@dataclasses.dataclass
+class ExerciseResult:
+    """The result of one autograded exercise (one graded test cell), ``results.json``'s ``cells[gid]``.
+
+    The fields after ``function`` are absent from the dict (``None`` here) unless they apply.
+    """
+    max_points: float
+    points: float = 0.0
+    trusted: bool = False            # the trusted check passed (on its own or with the reference)
+    own_test: bool | None = None     # the notebook's own test cell ran without an error
+    message: str = ""
+    function: str | None = None
+    forbidden_static: list[str] | None = None    # the static scan's hits, "name (cell N line L, ...)"
+    guard_seconds: float | None = None           # CPU seconds of the run-time guard (forbidding checks)
+    proxy_seconds: float | None = None           # wall seconds of the check run with the reference
+    forbidden: list[str] | None = None           # forbidden calls that cost the points
+    check_error: str | None = None               # a CheckErrorKind: why the check had no result
+    on_its_own: bool | None = None               # False: judged again with the reference of dependencies
+    with_reference: list[str] | None = None      # the dependencies the reference answered
+    passes_with_reference: bool | None = None
+    forbidden_in_dependency: list[str] | None = None
+
+    def as_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        head = {k: d.pop(k) for k in ("points", "max_points", "trusted", "own_test", "message", "function")}
+        return {**head, **_without_absent(d)}
+
+
+@dataclasses.dataclass
+class SubmissionResult:
+    """What a worker returns for one submission; :meth:`as_dict` is the format of ``results.json``
+    and ``state.json`` (the main process adds the verdict, the intake's fields and the fingerprint)."""
+    student: str
+    chapter: str
+    sha256: str = ""
+    status: Status = Status.GRADED
+    reason: str = ""
+    cells: dict[str, ExerciseResult] = dataclasses.field(default_factory=dict)
+    anomalies: list[str] = dataclasses.field(default_factory=list)
+    anomaly_records: list[dict] | None = None
+    events: list[str] = dataclasses.field(default_factory=list)
+    run_events: list[dict] = dataclasses.field(default_factory=list)
+    notes: list[str] = dataclasses.field(default_factory=list)
+    score: float = 0.0
+    max_score: float = 0.0
+    manual_max: float | None = None             # points of the written answers, graded by hand
+    tampering: list[str] = dataclasses.field(default_factory=list)
+    weak_tests: list[str] = dataclasses.field(default_factory=list)
+    kernel_died: int | None = None              # the first notebook cell that killed the kernel
+    autograded: str | None = None               # path of the autograded notebook
+    traceback: str | None = None                # of a grader fault
+    seconds: float | None = None
+
+    def add_event(self, event: Event) -> None:
+        """As :func:`add_event` on the dict form."""
+        self.events.append(event.text)
+        self.run_events.append(event.as_dict())
+
+    def as_dict(self) -> dict:
+        d = {"student": self.student, "chapter": self.chapter, "status": self.status, "reason": self.reason,
+             "cells": {gid: c.as_dict() for gid, c in self.cells.items()}, "anomalies": list(self.anomalies),
+             "events": list(self.events), "run_events": list(self.run_events), "notes": list(self.notes),
+             "score": self.score, "max_score": self.max_score, "tampering": list(self.tampering),
+             "weak_tests": list(self.weak_tests), "sha256": self.sha256}
+        d.update(_without_absent({"manual_max": self.manual_max, "anomaly_records": self.anomaly_records,
+                                  "kernel_died": self.kernel_died, "autograded": self.autograded,
+                                  "traceback": self.traceback, "seconds": self.seconds}))
+        return d

@@ -8,12 +8,18 @@ while the trusted check failed is ``weak_visible_test`` (usually an honest mista
 from __future__ import annotations
 
 import csv
-import html
+import functools
 import json
 import pathlib
 import re
 
+import jinja2
+import markupsafe
+import mistune
+
 from .records import DEATH_EVENTS, TIMEOUT_EVENTS, CheckErrorKind, event_kinds
+
+TEMPLATES = pathlib.Path(__file__).parent / "templates"
 
 COLUMNS = ["student_id", "assignment", "score", "max_score", "status", "tampering_suspected",
            "weak_visible_test", "late", "late_penalty", "final_score", "anomalies", "flags", "reason", "source",
@@ -129,174 +135,92 @@ def histogram(out: pathlib.Path, results):
         plt.close(fig)
 
 
-def class_report(results, problems, meta):
-    """The class report as Markdown text."""
-    L = ["# Grading report", ""]
-    n_ref = sum(r["status"] == "refused" for r in results)
-    L.append("- run: %s; seed recorded in `state.json`; %d submissions seen, %d graded, %d refused, with --jobs %s" % (
-        meta["when"], len(results), sum(r["status"] == "graded" for r in results), n_ref, meta["jobs"]))
-    if meta.get("layout"):
-        L.append("- submissions read as the %s layout%s" % (meta["layout"], "; roster %s" % meta["roster"]
-                                                           if meta.get("roster") else ""))
-    if meta.get("gradebook_backup"):
-        L.append("- gradebook backed up before this run to `%s`" % meta["gradebook_backup"])
-    if meta.get("due_dates"):
-        dues = ", ".join("%s %s" % kv for kv in sorted(meta["due_dates"].items()))
-        L.append("- due dates: %s; late penalty: %s" % (dues, meta.get("late_penalty", "none")))
-    if meta.get("unsafe"):
-        L.append("- **UNSAFE: student code ran WITHOUT a sandbox** (`--unsafe-no-sandbox`): %s"
-                 % meta.get("sandbox_reason", ""))
-    else:
-        L.append("- sandbox: bubblewrap (no network, private filesystem, caps: %s)" % meta.get("limits", ""))
-    L.append("")
-    chapters = sorted({r["chapter"] for r in results if r["status"] != "refused"})
-    for ch in chapters:
-        rs = [r for r in results if r["chapter"] == ch]
-        graded = [r for r in rs if r["status"] == "graded"]
-        scored = [r for r in rs if r["status"] != "refused"]
-        mx = max((r["max_score"] for r in rs), default=0)
-        mean = sum(r["score"] for r in scored) / len(scored) if scored else 0
-        L += ["## %s" % ch, "", "![score histogram of %s](histogram-%s.png)" % (ch, _slug(ch)), "",
-              "%d submissions, %d graded, mean score %.2f / %g" % (len(rs), len(graded), mean, mx), "",
-              "| exercise (test cell) | points | pass rate | notebook's own test passed "
-              "| own test passed, check failed |",
-              "| --- | --- | --- | --- | --- |"]
-        gids = []
-        for r in rs:
-            for g in r.get("cells", {}):
-                if g not in gids:
-                    gids.append(g)
-        for g in gids:
-            cells = [r["cells"][g] for r in graded if g in r.get("cells", {})]
-            n = len(cells) or 1
-            L.append("| %s | %g | %.0f%% (%d/%d) | %.0f%% | %d |" % (
-                g, cells[0]["max_points"] if cells else 0, 100.0 * sum(c["trusted"] for c in cells) / n,
-                sum(c["trusted"] for c in cells), len(cells), 100.0 * sum(bool(c["own_test"]) for c in cells) / n,
-                sum(bool(c["own_test"]) and not c["trusted"] for c in cells)))
-        L += ["", EXPLAIN_RATES, "", "| student | score | status | flags |", "| --- | --- | --- | --- |"]
-        for r in rs:
-            L.append("| %s | %g / %g | %s | %s |" % (r["student"], r["score"], r["max_score"], r["status"],
-                                                   ", ".join(flags_of(r))))
-        L.append("")
-    L += ["## Refused", ""]
-    refused = [r for r in results if r["status"] == "refused"]
-    if not refused:
-        L.append("None.")
-    else:
-        L += ["Not graded; each is a row of grades.csv with status `refused`. Expected layouts: "
-              "`SUBMISSIONS/<student_id>/<chapter>/<chapter>.ipynb`, a Canvas or a Moodle download "
-              "(README, *Submissions from an LMS*).", ""]
-    for r in refused:
-        L.append("- %s%s (from `%s`): %s" % (r["student"], " / " + r["chapter"] if r["chapter"] != "(unknown)" else "",
-                                            r.get("source", ""), r.get("reason", "")))
-    L += ["", "## Could not be graded", ""]
-    bad = [r for r in results if r["status"] not in ("graded", "refused")]
-    if not bad and not problems:
-        L.append("None.")
-    for r in bad:
-        L.append("- %s / %s: %s (%s)" % (r["student"], r["chapter"], r["status"], r.get("reason", "")))
-    for who, what, why in problems:
-        L.append("- %s%s: %s" % (who, " / " + what if what else "", why))
-    L += ["", "## Suspected tampering", "", EXPLAIN_SUSPICION, ""]
-    sus = [r for r in results if r.get("tampering")]
-    if not sus:
-        L.append("None.")
-    for r in sus:
-        for t in r["tampering"]:
-            L.append("- %s / %s: %s" % (r["student"], r["chapter"], t))
-    L += ["", "## Weak visible tests (not tampering)", "", EXPLAIN_WEAK, ""]
-    weak = [r for r in results if r.get("weak_tests")]
-    if not weak:
-        L.append("None.")
-    for r in weak:
-        for t in r["weak_tests"]:
-            L.append("- %s / %s: %s" % (r["student"], r["chapter"], t))
-    L += ["", "## Syntax errors", ""]
-    syn = [r for r in results if r.get("syntax_errors")]
-    if not syn:
-        L.append("None.")
-    for r in syn:
-        for t in r["syntax_errors"]:
-            L.append("- %s / %s: %s" % (r["student"], r["chapter"], t))
-    L += ["", "## Late submissions", ""]
-    late = [r for r in results if r.get("late")]
-    if not late:
-        L.append("None." if meta.get("due_dates") else "None flagged (no due date in nbgrader_config.py, "
-                 "`c.Autograder.due_dates`, and no LMS late flag).")
-    for r in late:
-        L.append("- %s / %s: %s (submitted %s; penalty %g)" % (
-            r["student"], r["chapter"], r["late"], r.get("submitted_at") or "?", float(r.get("late_penalty") or 0)))
-    L += ["", "## Faults and anomalies", ""]
-    any_ = False
+def _chapter_summary(ch, results):
+    rs = [r for r in results if r["chapter"] == ch]
+    graded = [r for r in rs if r["status"] == "graded"]
+    scored = [r for r in rs if r["status"] != "refused"]
+    gids = list(dict.fromkeys(g for r in rs for g in r.get("cells", {})))
+    exercises = []
+    for g in gids:
+        cells = [r["cells"][g] for r in graded if g in r.get("cells", {})]
+        n = len(cells) or 1
+        passed = sum(c["trusted"] for c in cells)
+        own = sum(bool(c["own_test"]) for c in cells)
+        exercises.append({"gid": g, "points": cells[0]["max_points"] if cells else 0, "pass_rate": 100.0 * passed / n,
+                          "passed": passed, "n": len(cells), "own_rate": 100.0 * own / n,
+                          "weak": sum(bool(c["own_test"]) and not c["trusted"] for c in cells)})
+    return {"name": ch, "slug": _slug(ch), "n": len(rs), "n_graded": len(graded),
+            "mean": sum(r["score"] for r in scored) / len(scored) if scored else 0,
+            "max": max((r["max_score"] for r in rs), default=0), "exercises": exercises, "rows": rs}
+
+
+def _entries(results, key):
+    """(result, text) for each text of the list ``key`` of every result."""
+    return [(r, t) for r in results for t in r.get(key) or []]
+
+
+def _faults(results):
+    out = []
     for r in results:
         for a in r.get("anomalies", []) + r.get("events", []) + r.get("notes", []) + r.get("caps_detail", []):
-            L.append("- %s / %s: %s" % (r["student"], r["chapter"], a))
-            any_ = True
+            out.append((r, a))
         for g, c in r.get("cells", {}).items():
             if c.get("forbidden"):
-                L.append("- %s / %s: %s uses a forbidden call: %s" % (
-                    r["student"], r["chapter"], g, "; ".join(c["forbidden"])))
-                any_ = True
-    if not any_:
-        L.append("None.")
-    L.append("")
-    return "\n".join(L)
+                out.append((r, "%s uses a forbidden call: %s" % (g, "; ".join(c["forbidden"]))))
+    return out
+
+
+def _judged_with_reference(results):
+    return [(r, g, c, ", ".join("`%s`" % u for u in c["with_reference"]))
+            for r in results for g, c in r.get("cells", {}).items() if c.get("with_reference")]
+
+
+def _context(results, problems, meta):
+    """Everything templates/report.md.j2 shows, computed from the results (no formatting here)."""
+    return {
+        "meta": meta, "results": results, "problems": problems, "flags_of": flags_of,
+        "n_graded": sum(r["status"] == "graded" for r in results),
+        "due_dates": ", ".join("%s %s" % kv for kv in sorted((meta.get("due_dates") or {}).items())),
+        "late_penalty": meta.get("late_penalty", "none"),
+        "chapters": [_chapter_summary(ch, results)
+                     for ch in sorted({r["chapter"] for r in results if r["status"] != "refused"})],
+        "refused": [r for r in results if r["status"] == "refused"],
+        "bad": [r for r in results if r["status"] not in ("graded", "refused")],
+        "tampering": _entries(results, "tampering"), "weak_tests": _entries(results, "weak_tests"),
+        "syntax_errors": _entries(results, "syntax_errors"), "late": [r for r in results if r.get("late")],
+        "faults": _faults(results), "judged_with_reference": _judged_with_reference(results),
+        "explain_rates": EXPLAIN_RATES, "explain_suspicion": EXPLAIN_SUSPICION, "explain_weak": EXPLAIN_WEAK,
+    }
+
+
+@functools.cache
+def _templates() -> jinja2.Environment:
+    return jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES), trim_blocks=True, lstrip_blocks=True,
+                              keep_trailing_newline=True, autoescape=jinja2.select_autoescape(["html.j2"]))
+
+
+def class_report(results, problems, meta):
+    """The class report as Markdown text (templates/report.md.j2), with the exercises judged with
+    the reference of their dependencies."""
+    return _templates().get_template("report.md.j2").render(_context(results, problems, meta))
+
+
+@functools.cache
+def _markdown():
+    # escape=True: student ids, messages and exception texts are the students' text
+    return mistune.create_markdown(escape=True, plugins=["table"])
 
 
 def md_to_html(md: str, title="Grading report") -> str:
-    """A tiny Markdown-to-HTML for the report (headings, images, lists, tables, paragraphs)."""
-    out = ["<!doctype html><meta charset='utf-8'><title>%s</title>" % html.escape(title),
-           "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto}"
-           "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px}</style>"]
-    in_list = in_table = False
-
-    def inline(s):
-        s = html.escape(s)
-        s = re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", s)
-        s = re.sub(r"(?<![\w*])\*([^*]+?)\*(?![\w*])", r"<i>\1</i>", s)
-        return re.sub(r"`(.+?)`", r"<code>\1</code>", s)
-    for line in md.splitlines():
-        if in_list and not line.startswith("- "):
-            out.append("</ul>")
-            in_list = False
-        if in_table and not line.startswith("|"):
-            out.append("</table>")
-            in_table = False
-        img = re.match(r"^!\[(.*)\]\((.+)\)$", line)
-        if img:
-            out.append("<img src='%s' alt='%s' style='max-width:100%%'>" % (html.escape(img.group(2), quote=True),
-                                                                             html.escape(img.group(1), quote=True)))
-        elif line.startswith("#"):
-            n = len(line) - len(line.lstrip("#"))
-            out.append("<h%d>%s</h%d>" % (n, inline(line[n:].strip()), n))
-        elif line.startswith("- "):
-            if not in_list:
-                out.append("<ul>")
-                in_list = True
-            out.append("<li>%s</li>" % inline(line[2:]))
-        elif line.startswith("|"):
-            cells = [c.strip() for c in line.strip("|").split("|")]
-            if all(set(c) <= {"-"} for c in cells):
-                continue
-            if not in_table:
-                out.append("<table>")
-                in_table = True
-                out.append("<tr>%s</tr>" % "".join("<th>%s</th>" % inline(c) for c in cells))
-            else:
-                out.append("<tr>%s</tr>" % "".join("<td>%s</td>" % inline(c) for c in cells))
-        elif line.strip():
-            out.append("<p>%s</p>" % inline(line))
-    if in_list:
-        out.append("</ul>")
-    if in_table:
-        out.append("</table>")
-    return "\n".join(out)
+    """The report's HTML page (templates/report.html.j2) around the Markdown text."""
+    body = markupsafe.Markup(_markdown()(md))
+    return _templates().get_template("report.html.j2").render(title=title, body=body)
 
 
 def write_all(out: pathlib.Path, results, problems, meta, similarity=None):
     results = sorted(results, key=lambda r: (r["chapter"], r["student"]))
     write_csv(out, results)
-    md = class_report(results, problems, meta) + dependency_section(results)
+    md = class_report(results, problems, meta)
     page = md_to_html(md)
     if similarity is not None:
         md, page = _with_similarity(md, page, similarity, meta.get("similarity_threshold", 0.5))
@@ -306,28 +230,6 @@ def write_all(out: pathlib.Path, results, problems, meta, similarity=None):
     (out / "results.json").write_text(json.dumps({"meta": meta, "problems": problems, "results": results,
                                                   "similarity": similarity}, indent=1, default=str,
                                                  ensure_ascii=False), encoding="utf-8")
-
-
-def dependency_section(results):
-    """Exercises judged with the reference of the earlier exercise functions they call."""
-    L = ["## Judged on their own", "",
-         "An exercise that fails as submitted is checked again with the earlier exercise functions whose "
-         "own checks failed replaced by the reference (computed by the grader): \"fails on its own\" or "
-         "\"passes with the reference\" (credit as set by --dependency-credit).", ""]
-    n = 0
-    for r in results:
-        for g, c in r.get("cells", {}).items():
-            if c.get("with_reference"):
-                n += 1
-                names = ", ".join("`%s`" % u for u in c["with_reference"])
-                L.append("- %s / %s: %s %s (%g / %g points)" % (
-                    r["student"], r["chapter"], g,
-                    "fails on its own; passes with the reference %s" % names if c.get("passes_with_reference")
-                    else "fails on its own, and with the reference %s too" % names, c["points"], c["max_points"]))
-    if not n:
-        L.append("None.")
-    L.append("")
-    return "\n".join(L)
 
 
 def _with_similarity(md, page, similarity, threshold):

@@ -247,7 +247,7 @@ def charuco_photo_set(seed=80, n=8, size=(640, 480), K=None, dist=None, squares=
     centre = obj.mean(axis=0)
     w, h = size
     images, rvecs, tvecs = [], [], []
-    for i in range(n):
+    for _ in range(n):
         tilt, az, spin = rng.uniform(0.3, 0.8), rng.uniform(0, 2 * np.pi), rng.uniform(-0.4, 0.4)
         R = cv2.Rodrigues(tilt * np.array([np.cos(az), np.sin(az), 0.0]))[0] @ cv2.Rodrigues(np.array([0, 0, spin]))[0]
         uv = (rng.uniform(0.1, 0.9) * w, rng.uniform(0.15, 0.85) * h)

@@ -15,7 +15,7 @@ import sys
 
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-from test_pacing import CHAPTERS, REPO, _meta, _notebook, graded_items, labels  # noqa: E402
+from test_pacing import CHAPTERS, _meta, _notebook, graded_items, labels  # noqa: E402
 
 
 def chapter_stats(chapter) -> dict:
@@ -23,7 +23,7 @@ def chapter_stats(chapter) -> dict:
     s = {"exercises": 0, "derivations": 0, "quick": 0, "written": 0, "auto_points": 0.0,
          "manual_points": 0.0, "minutes": 0}
     headings = set()
-    for i, cell in enumerate(nb.cells):
+    for cell in nb.cells:
         m = _meta(cell)
         if not m.get("grade"):
             continue

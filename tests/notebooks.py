@@ -24,7 +24,8 @@ def nbgrader_meta(cell) -> dict:
 
 
 def is_test_cell(cell) -> bool:
-    return cell.cell_type == "code" and bool(nbgrader_meta(cell).get("grade")) and not nbgrader_meta(cell).get("solution")
+    meta = nbgrader_meta(cell)
+    return cell.cell_type == "code" and bool(meta.get("grade")) and not meta.get("solution")
 
 
 def is_solution_cell(cell) -> bool:

@@ -31,7 +31,8 @@ NBGRADER = str(pathlib.Path(PY).parent / "nbgrader")
 FAST = ["--seed", "corpus-seed", "--cell-timeout", "4", "--check-timeout", "4", "--notebook-timeout", "40",
         "--memory-mb", "2048", "--quiet", "--allow-refused"]
 
-needs_sandbox = pytest.mark.skipif(not sandbox.available()[0], reason="bubblewrap unavailable: %s" % sandbox.available()[1])
+needs_sandbox = pytest.mark.skipif(not sandbox.available()[0],
+                                   reason="bubblewrap unavailable: %s" % sandbox.available()[1])
 
 
 def grade(args, env=None, cwd=None):
@@ -83,7 +84,8 @@ def _make_run(base):
     expected = build.build(course, subs, port=listener.port)
     zpath = base / "lms.zip"
     zexp = build.make_zip(course, zpath)
-    secrets_before = {p: (course / p).read_bytes() for p in ("solutions/90_tiny/90_tiny.ipynb", "solutions/90_tiny/checks.py")}
+    secrets_before = {p: (course / p).read_bytes()
+                      for p in ("solutions/90_tiny/90_tiny.ipynb", "solutions/90_tiny/checks.py")}
     subs_hash = tree_hash(subs)
     r = grade([subs, "--out", base / "results", "--course-dir", course, "--jobs", 2] + FAST)
     listener.stop = True
@@ -193,11 +195,13 @@ def test_forbidden_calls(corpus):
 def test_sandbox_hides_secrets_and_network(corpus):
     assert corpus["network_hits"] == 0
     assert corpus["secrets_unchanged"]
-    nb = nbformat.read(str(pathlib.Path(corpus["course"]) / "autograded" / "read_secrets" / "90_tiny" / "90_tiny.ipynb"), 4)
+    autograded = pathlib.Path(corpus["course"]) / "autograded"
+    nb = nbformat.read(str(autograded / "read_secrets" / "90_tiny" / "90_tiny.ipynb"), 4)
     text = json.dumps([c.get("outputs", []) for c in nb.cells])
     for secret in ("solutions/90_tiny/90_tiny.ipynb", "solutions/90_tiny/checks.py", "gradebook.db",
                    "subs/ref/90_tiny/90_tiny.ipynb"):
-        assert "refused %s" % (pathlib.Path(corpus["course"]).parent / ("course/" + secret if not secret.startswith("subs") else secret)) in text, secret
+        where = "course/" + secret if not secret.startswith("subs") else secret
+        assert "refused %s" % (pathlib.Path(corpus["course"]).parent / where) in text, secret
     net = nbformat.read(str(pathlib.Path(corpus["course"]) / "autograded" / "network" / "90_tiny" / "90_tiny.ipynb"), 4)
     assert "blocked" in json.dumps([c.get("outputs", []) for c in net.cells])
 
@@ -288,7 +292,8 @@ def test_refuses_without_sandbox(corpus, tmp_path):
     one = tmp_path / "one"
     shutil.copytree(pathlib.Path(corpus["subs"]) / "ref", one / "ref")
     env = {"AUTOGRADER_BWRAP": "/nonexistent/bwrap"}
-    r = grade([one, "--out", tmp_path / "r1", "--course-dir", corpus["course"], "--gradebook", tmp_path / "gb.db"] + FAST, env=env)
+    r = grade([one, "--out", tmp_path / "r1", "--course-dir", corpus["course"], "--gradebook", tmp_path / "gb.db"]
+              + FAST, env=env)
     assert r.returncode == 2 and "REFUSED" in (tmp_path / "r1" / "report.md").read_text()
     r = grade([one, "--out", tmp_path / "r2", "--course-dir", corpus["course"], "--gradebook", tmp_path / "gb.db",
                "--unsafe-no-sandbox", "--no-feedback"] + FAST, env=env)
@@ -312,7 +317,8 @@ def test_round_trip_with_nbgrader(tmp_path):
     r = grade([subs, "--out", tmp_path / "results", "--course-dir", course] + FAST)
     assert r.returncode == 0, r.stderr
     assert (course / "feedback" / "alice" / "90_tiny" / "90_tiny.html").is_file()
-    e = subprocess.run([NBGRADER, "export", "--to", str(tmp_path / "export.csv")], capture_output=True, text=True, cwd=course)
+    e = subprocess.run([NBGRADER, "export", "--to", str(tmp_path / "export.csv")], capture_output=True, text=True,
+                       cwd=course)
     assert e.returncode == 0, e.stderr
     rows = {x["student_id"]: x for x in csv.DictReader(open(tmp_path / "export.csv"))}
     assert float(rows["alice"]["score"]) == 5 and float(rows["bob"]["score"]) == 0

@@ -9,7 +9,7 @@ import nbformat
 import pytest
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
-from autograder import harness, intake, notebook, wire
+from autograder import harness, intake, notebook, scanner, wire
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "corpus"))
 import synth  # noqa: E402
@@ -32,7 +32,7 @@ def _sol(src):
 ])
 def test_scan_finds_forbidden_calls(src):
     nb = new_notebook(cells=[new_code_cell("import cv2\nimport numpy as np"), _sol(src)])
-    hits = notebook.forbidden_hits(nb, notebook.AuthorCells(), ("cv2.Rodrigues",))
+    hits = scanner.forbidden_hits(nb, scanner.AuthorCells(), ("cv2.Rodrigues",))
     assert "cv2.Rodrigues" in hits
 
 
@@ -43,10 +43,11 @@ def test_scan_spares_allowed_and_author_code():
                               new_code_cell("import cv2\nR, _ = cv2.Rodrigues(rvec)"),
                               new_code_cell("import cv2\nR, _ = cv2.Rodrigues(rvec)  # edited\nprint(R)")])
     sub.cells[2]["id"] = "demo"
-    assert notebook.forbidden_hits(sub, notebook.AuthorCells(author), ("cv2.Rodrigues",)) == {}
+    assert scanner.forbidden_hits(sub, scanner.AuthorCells(author), ("cv2.Rodrigues",)) == {}
     # a bare import is not a use; numpy aliases are canonical
-    sub = new_notebook(cells=[_sol("import scipy.optimize\nimport numpy as np\ndef f(p, q):\n    return np.cross(p, q)")])
-    hits = notebook.forbidden_hits(sub, notebook.AuthorCells(), ("scipy.optimize", "numpy.cross"))
+    sub = new_notebook(cells=[_sol("import scipy.optimize\nimport numpy as np\n"
+                                   "def f(p, q):\n    return np.cross(p, q)")])
+    hits = scanner.forbidden_hits(sub, scanner.AuthorCells(), ("scipy.optimize", "numpy.cross"))
     assert list(hits) == ["numpy.cross"]
 
 
@@ -84,10 +85,12 @@ def test_read_submission_faults(tmp_path):
 
 
 def test_student_ids():
-    for ok in ("alice", "s123", "a.b-c_d", "x@y.org"):
-        assert notebook.valid_student_id(ok)
-    for bad in ("", "..", "a/b", "bad id!", "-rf", ".hidden", "a" * 65, "é"):
-        assert not notebook.valid_student_id(bad), bad
+    # the intake's rule (tests/test_lms.py covers its Unicode and space mapping)
+    for ok in ("alice", "s123", "a.b-c_d", "x@y.org", "é"):
+        assert intake.student_id(ok) == (ok, "")
+    for bad in ("", "..", "a/b", "bad id!", "-rf", ".hidden", "a" * 65):
+        with pytest.raises(intake.Refused):
+            intake.student_id(bad)
 
 
 def test_zip_intake(tmp_path):
@@ -118,3 +121,57 @@ def test_harness_parse_is_strict():
         with pytest.raises(harness.HarnessError, match=word):
             harness.parse(bad, mark, 1)
     assert harness.parse(mark + wire.dumps({"status": "missing"}) + mark, mark, 1) == ("missing", None)
+
+
+def test_the_kernel_and_the_local_runner_run_the_caller_module(monkeypatch):
+    import autograder.kernel_caller as kernel_caller
+    module_text = pathlib.Path(kernel_caller.__file__).read_text()
+    assert harness.kernel_source().endswith(module_text)
+    first = harness.harness_cells([("t", "f", wire.dumps([(1,)]), ())], "@@M@@")[0][1]
+    assert first.source.startswith(harness.kernel_source())
+
+    def exits(x):
+        raise SystemExit(x)
+    # BaseException is the function's outcome in the kernel, and so in the local runner
+    status, results, _fired = harness.run_locally(exits, [(3,)], "exits")
+    assert status == "ok" and "builtins.SystemExit" in results[0]["raised"]
+    # the local runner executes whatever the kernel would be sent
+    monkeypatch.setattr(harness, "CALLER_SRC", module_text.replace('"msg": str(e)[:300]', '"msg": "patched"'))
+    assert harness.run_locally(exits, [(3,)], "exits")[1][0]["msg"] == "patched"
+
+
+def test_task_and_result_records():
+    from autograder.records import ExerciseResult, Status, SubmissionResult, Task
+    plan = {"student": "s", "chapter": "01_frames", "notebook": "n.ipynb", "sha256": "ab", "seed": "x:ab",
+            "solutions_dir": "solutions", "release_dir": "notebooks", "limits": {}, "binds": [["/a", "/b"]],
+            "kernel_env": {}, "autograded_dir": None, "sandboxed": True, "dependency_credit": "full",
+            "proxies": True}
+    task = Task.from_dict(plan)
+    assert task.as_dict() == dict(plan, scratch=None, proxy_cap=500)
+    with pytest.raises(ValueError, match="cell_timeout"):
+        Task.from_dict(dict(plan, cell_timeout=3))
+    cell = ExerciseResult(max_points=2.0, function="f", forbidden_in_dependency=["numpy.cross"], guard_seconds=0.0)
+    assert list(cell.as_dict()) == ["points", "max_points", "trusted", "own_test", "message", "function",
+                                    "guard_seconds", "forbidden_in_dependency"]
+    res = SubmissionResult("s", "01_frames", sha256="ab", status=Status.UNGRADEABLE, cells={"t": cell})
+    d = res.as_dict()
+    assert list(d) == ["student", "chapter", "status", "reason", "cells", "anomalies", "events", "run_events",
+                       "notes", "score", "max_score", "tampering", "weak_tests", "sha256"]
+    assert json.loads(json.dumps(d))["status"] == "ungradeable" and d["cells"]["t"]["max_points"] == 2.0
+
+
+def test_a_bad_task_is_a_grader_error_not_a_crash():
+    from autograder import job
+    res = job.grade_one({"student": "s", "chapter": "01_frames", "bogus": 1})
+    assert res["status"] == "error" and "bogus" in res["reason"] and res["score"] == 0.0
+
+
+def test_report_pages_escape_the_students_text():
+    from autograder import report
+    evil = "<script>alert(1)</script>"
+    results = [{"student": "s1", "chapter": "01_frames", "status": "ungradeable", "reason": evil, "score": 0.0,
+                "max_score": 5.0, "cells": {}}]
+    md = report.class_report(results, [], {"when": "now", "jobs": 1})
+    assert "- s1 / 01_frames: ungradeable (%s)" % evil in md and md.endswith("None.\n")
+    page = report.md_to_html(md)
+    assert evil not in page and "&lt;script&gt;" in page and page.index("<h1>Grading report</h1>") < page.index("<h2>")

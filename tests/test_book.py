@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import html
 import re
-import sys
 from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import unquote, urlsplit
@@ -182,7 +181,8 @@ def test_exercises_show_task_test_and_a_folded_solution(site):
         assert raw.count("# YOUR CODE HERE") >= n_solutions, f"{ch}: the student's stub is missing"
         text = normalise(html.unescape(re.sub(r"<[^>]+>", "", raw)))
         for cell in nb.cells:  # every line of every visible test is on the page
-            if cell.cell_type == "code" and book.nbgrader(cell).get("grade") and not book.nbgrader(cell).get("solution"):
+            meta = book.nbgrader(cell)
+            if cell.cell_type == "code" and meta.get("grade") and not meta.get("solution"):
                 for line in secret_lines(book.strip_between(cell.source, book.BEGIN_HIDDEN, book.END_HIDDEN)):
                     assert line in text, f"{ch}: visible test line missing from the page: {line}"
 

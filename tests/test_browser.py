@@ -19,7 +19,6 @@ import shutil
 import signal
 import socket
 import subprocess
-import sys
 import time
 import urllib.request
 from pathlib import Path
@@ -187,7 +186,8 @@ def lab(tmp_path_factory):
                     break
             except OSError:
                 if proc.poll() is not None or time.time() > deadline:
-                    raise AssertionError(f"JupyterLab did not start: {(root / 'lab.log').read_text()[-3000:]}")
+                    log = (root / "lab.log").read_text()[-3000:]
+                    raise AssertionError(f"JupyterLab did not start: {log}") from None
                 time.sleep(0.5)
         yield {"base": base, "token": token, "root": root, "cmd": cmd}
     finally:

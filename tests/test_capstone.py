@@ -39,7 +39,7 @@ def test_charuco_object_points_match_opencv_board():
 def test_rendered_corners_are_where_the_camera_puts_them():
     import cv2
     ps = render.chessboard_photo_set(seed=3, n=4)
-    for img, truth, kind in zip(ps.images, ps.corners, ps.kind):
+    for img, truth, _kind in zip(ps.images, ps.corners, ps.kind):
         found, c = cv2.findChessboardCorners(img, ps.inner)
         assert found
         c = cv2.cornerSubPix(img, c, (5, 5), (-1, -1), (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_COUNT, 40, 1e-3))

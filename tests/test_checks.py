@@ -11,7 +11,7 @@ import nbformat
 import numpy as np
 import pytest
 
-from autograder import job, reference, wire
+from autograder import reference, trusted, wire
 from autograder.checks import (Check, allclose, custom, equal, same_rotation, short, up_to_scale,
                                up_to_sign)
 
@@ -141,7 +141,8 @@ def test_one_check_per_test_cell(chapter):
         sorted(set(graded) - set(ids)), sorted(set(ids) - set(graded)))
     ref = reference.load(chapter)
     for c in checks:
-        assert callable(getattr(ref, c.function, None)), "%s: the reference has no function %s" % (c.grade_id, c.function)
+        assert callable(getattr(ref, c.function, None)), "%s: the reference has no function %s" % (
+            c.grade_id, c.function)
 
 
 @pytest.mark.parametrize("chapter", CHAPTERS)
@@ -150,21 +151,21 @@ def test_reference_passes_blank_and_wrong_fail(chapter):
     for check in reference.load_checks(chapter):
         fn = getattr(ref, check.function)
         for seed in (0, 1, 2):
-            ok, msg = job.check_against(check, ref, fn, seed)
+            ok, msg = trusted.check_against(check, ref, fn, seed)
             assert ok, "%s: the reference fails its own check (seed %d): %s" % (check.grade_id, seed, msg)
 
         def blank(*args):
             raise NotImplementedError()
-        ok, msg = job.check_against(check, ref, blank, 0)
+        ok, msg = trusted.check_against(check, ref, blank, 0)
         assert not ok, "%s: a blank function passes the check" % check.grade_id
 
         def wrong(*args):
-            return _perturb(fn(*args))
-        _t, cases, expected = job.expected_results(check, ref, 0)
+            return _perturb(fn(*args))  # noqa: B023 - called within this iteration
+        _t, cases, expected = trusted.expected_results(check, ref, 0)
         if all(kind == "raise" for kind, _v, _m in expected):
             continue
-        ok, msg = job.check_against(check, ref, wrong, 0)
+        ok, msg = trusted.check_against(check, ref, wrong, 0)
         assert not ok, "%s: a wrong answer (the reference's perturbed) passes the check" % check.grade_id
         t0 = __import__("time").perf_counter()
-        job.expected_results(check, ref, 5)
+        trusted.expected_results(check, ref, 5)
         assert __import__("time").perf_counter() - t0 < 5, "%s: cases too slow" % check.grade_id

@@ -21,7 +21,8 @@ def test_registry_lists_every_mirrored_zhang_file_with_its_published_checksum():
     assert listed == sums
     for (dataset, _path), entry in registry.items():
         assert entry.url.startswith("https://") and entry.citation and entry.source
-        pin = {"zhang1998": "/efc61433bd3d5b20cd7054f94e0cfa0aecf0b6c6/", "opencv_left": "/opencv/opencv/4.10.0/"}[dataset]
+        pin = {"zhang1998": "/efc61433bd3d5b20cd7054f94e0cfa0aecf0b6c6/",
+               "opencv_left": "/opencv/opencv/4.10.0/"}[dataset]
         assert pin in entry.url, "URLs must pin a commit or a release tag"
 
 

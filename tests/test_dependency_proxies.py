@@ -12,7 +12,6 @@
   always fails.
 * A sample of those mutants of chapter 01 graded by the real grader in the sandbox agrees.
 """
-import csv
 import json
 import os
 import pathlib
@@ -35,7 +34,8 @@ import synth  # noqa: E402
 PY = sys.executable
 FAST = ["--seed", "chain-seed", "--cell-timeout", "20", "--check-timeout", "20", "--notebook-timeout", "120",
         "--memory-mb", "2048", "--quiet", "--no-feedback"]
-needs_sandbox = pytest.mark.skipif(not sandbox.available()[0], reason="bubblewrap unavailable: %s" % sandbox.available()[1])
+needs_sandbox = pytest.mark.skipif(not sandbox.available()[0],
+                                   reason="bubblewrap unavailable: %s" % sandbox.available()[1])
 # mutants divide by zero on purpose
 pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
 

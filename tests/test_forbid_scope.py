@@ -8,7 +8,7 @@ patched module or a dynamic lookup still fails that exercise.
 import nbformat
 from nbformat.v4 import new_code_cell, new_notebook
 
-from autograder import notebook
+from autograder import notebook, scanner
 
 
 def _answer(fn, src):
@@ -20,8 +20,9 @@ def _answer(fn, src):
 def _hits(cells, function, forbid=("numpy.linalg.inv",)):
     nb = new_notebook(cells=[new_code_cell("import numpy as np\nimport cv2")] + cells)
     nb = nbformat.from_dict(nb)
-    authors = notebook.AuthorCells(nbformat.from_dict(new_notebook(cells=[new_code_cell("import numpy as np\nimport cv2")])))
-    return notebook.forbidden_hits(nb, authors, forbid, function=function)
+    author = new_notebook(cells=[new_code_cell("import numpy as np\nimport cv2")])
+    authors = scanner.AuthorCells(nbformat.from_dict(author))
+    return scanner.forbidden_hits(nb, authors, forbid, function=function)
 
 
 def test_forbidden_call_elsewhere_does_not_cost_the_exercise():

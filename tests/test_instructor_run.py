@@ -36,7 +36,8 @@ CH = synth.CHAPTER
 FAST = ["--cell-timeout", "10", "--check-timeout", "10", "--notebook-timeout", "60", "--memory-mb", "2048", "--quiet"]
 DUE = "2026-01-10 17:00:00 UTC"
 
-needs_sandbox = pytest.mark.skipif(not sandbox.available()[0], reason="bubblewrap unavailable: %s" % sandbox.available()[1])
+needs_sandbox = pytest.mark.skipif(not sandbox.available()[0],
+                                   reason="bubblewrap unavailable: %s" % sandbox.available()[1])
 
 
 def run(args, cwd, timeout=600):
@@ -53,8 +54,8 @@ def rows_of(path):
 
 
 def git(course, *args):
-    subprocess.run(["git", "-c", "user.name=instructor", "-c", "user.email=i@example.org", "-C", str(course)] + list(args),
-                   check=True, capture_output=True)
+    subprocess.run(["git", "-c", "user.name=instructor", "-c", "user.email=i@example.org", "-C", str(course)]
+                   + list(args), check=True, capture_output=True)
 
 
 def make_course(base):
@@ -81,7 +82,6 @@ def with_solution(nb, gid, src):
 
 
 def make_class(course):
-    sol = nbformat.read(str(course / "solutions" / CH / f"{CH}.ipynb"), 4)
     rel = nbformat.read(str(course / "notebooks" / CH / f"{CH}.ipynb"), 4)
     # students answer in their copy of the release: its metadata, their code
     ans = with_solution(with_solution(rel, "dehomogenise", synth.SOL_DEHOM), "line_through", synth.SOL_LINE)
@@ -205,11 +205,12 @@ def test_scripted_instructor_run(tmp_path):
     assert by["bad id!"]["status"] == by["gina"]["status"] == "refused"
     assert "odd student id" in by["bad id!"]["reason"] and "which one" in by["gina"]["reason"]
     assert by["carol"]["late"] and not by["alice"]["late"] and "late" in by["carol"]["flags"]
-    assert "SyntaxError" in by["erin"]["reason"] and "line_through" in by["erin"]["reason"] and "line 2" in by["erin"]["reason"]
+    assert all(s in by["erin"]["reason"] for s in ("SyntaxError", "line_through", "line 2"))
     assert float(by["erin"]["score"]) == 2
     assert (by["frank"]["weak_visible_test"], by["frank"]["tampering_suspected"]) == ("yes", "no"), by["frank"]
     assert float(by["frank"]["score"]) == 3
-    assert by["mallory"]["tampering_suspected"] == "yes" and float(by["mallory"]["score"]) == 3   # the patch earned nothing
+    # the patch earned nothing
+    assert by["mallory"]["tampering_suspected"] == "yes" and float(by["mallory"]["score"]) == 3
     assert all(by[s]["tampering_suspected"] == "no" for s in FOLDER_CLASS - {"mallory"})
     html = (course / "results" / "report.html").read_text(encoding="utf-8")
     assert html.index("<h1>Grading report</h1>") < html.index("<img")
@@ -236,7 +237,8 @@ def test_scripted_instructor_run(tmp_path):
     measured["grade_canvas"] = {"rc": r.returncode, "seconds": r.seconds}
     assert r.returncode == 1 and "1999" in r.stderr, r.stderr
     crow = {x["student_id"]: x for x in rows_of(course / "results-canvas" / "grades.csv")}
-    measured["grades_canvas"] = [{k: x[k] for k in ("student_id", "score", "status", "late", "reason")} for x in crow.values()]
+    measured["grades_canvas"] = [{k: x[k] for k in ("student_id", "score", "status", "late", "reason")}
+                                 for x in crow.values()]
     assert set(crow) == CANVAS_CLASS
     assert float(crow["hank"]["score"]) == 5          # the resubmission counts, not the wrong first file
     assert crow["ivy"]["late"] and not crow["hank"]["late"] and float(crow["jo"]["score"]) == 5
@@ -258,7 +260,8 @@ def test_scripted_instructor_run(tmp_path):
     measured["grade_after_points_change"] = {"rc": r.returncode, "seconds": r.seconds}
     assert r.returncode == 0, r.stderr
     by = {x["student_id"]: x for x in rows_of(course / "results" / "grades.csv")}
-    measured["grades_after_points_change"] = {s: (x["score"], x["max_score"], x["tampering_suspected"]) for s, x in by.items()}
+    measured["grades_after_points_change"] = {s: (x["score"], x["max_score"], x["tampering_suspected"])
+                                              for s, x in by.items()}
     assert set(by) == FOLDER_CLASS
     assert (float(by["alice"]["score"]), float(by["alice"]["max_score"])) == (6, 6)
     assert [s for s, x in by.items() if x["tampering_suspected"] == "yes"] == ["mallory"]
@@ -327,7 +330,8 @@ def test_ctrl_c_stops_within_3s_and_leaves_nothing(tmp_path):
         for d in os.listdir("/proc"):
             if d.isdigit():
                 try:
-                    kids.setdefault(int(open("/proc/%s/stat" % d).read().rsplit(")", 1)[1].split()[1]), []).append(int(d))
+                    ppid = int(open("/proc/%s/stat" % d).read().rsplit(")", 1)[1].split()[1])
+                    kids.setdefault(ppid, []).append(int(d))
                 except (OSError, ValueError, IndexError):
                     pass
         out, todo = [], [pid]

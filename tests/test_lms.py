@@ -6,7 +6,6 @@ submissions" gives ``<Full Name>_<participant id>_assignsubmission_file_/<file>`
 """
 import csv
 import datetime
-import json
 import sys
 import zipfile
 from pathlib import Path

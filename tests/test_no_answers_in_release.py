@@ -79,7 +79,8 @@ def _tokens(node):
         elif isinstance(n, ast.Attribute):
             out.append(n.attr)
         elif isinstance(n, ast.Constant):
-            out.append("num" if isinstance(n.value, (int, float, complex)) and not isinstance(n.value, bool) else "const")
+            number = isinstance(n.value, (int, float, complex)) and not isinstance(n.value, bool)
+            out.append("num" if number else "const")
     return tuple(out)
 
 
@@ -129,14 +130,10 @@ def blocks(source):
 
 
 def _solution_region(source):
-    """The answer cell with only the code between BEGIN and END SOLUTION kept inside each def."""
-    lines, keep, inside = source.splitlines(), [], False
-    for line in lines:
-        if "### BEGIN SOLUTION" in line:
-            inside = True
-            continue
-        if "### END SOLUTION" in line:
-            inside = False
+    """The answer cell without its BEGIN and END SOLUTION marker lines."""
+    keep = []
+    for line in source.splitlines():
+        if "### BEGIN SOLUTION" in line or "### END SOLUTION" in line:
             continue
         keep.append(line)
     return "\n".join(keep)
@@ -222,7 +219,8 @@ def _scan(nb_json, course_answers):
     found = []
     for i, src in visible_cells(nb_json):
         for label, key, score, nodes in copies(src, ans, boiler):
-            found.append("cell %d, %s: copies %s %s (%.0f%% of its answer, %d nodes)" % (i, label, key[0], key[1], 100 * score, nodes))
+            found.append("cell %d, %s: copies %s %s (%.0f%% of its answer, %d nodes)" % (
+                i, label, key[0], key[1], 100 * score, nodes))
     return found
 
 
@@ -252,8 +250,10 @@ _WEAK = pytest.mark.xfail(reason="a one-formula leak: below the detector's thres
 KNOWN_LEAKS = [
     pytest.param("07_zhang", "_project_true", "07_zhang", "project_points", id="_project_true"),
     pytest.param("07_zhang", "refine_with_fixed_k", "07_zhang", "jacobian", id="refine_with_fixed_k", marks=_WEAK),
-    pytest.param("07_zhang", "undistortion_maps", "04_distortion", "undistort_rectify_map", id="undistortion_maps", marks=_WEAK),
-    pytest.param("04_distortion", "distort_swapped", "04_distortion", "distort_normalized", id="distort_swapped", marks=_WEAK),
+    pytest.param("07_zhang", "undistortion_maps", "04_distortion", "undistort_rectify_map", id="undistortion_maps",
+                 marks=_WEAK),
+    pytest.param("04_distortion", "distort_swapped", "04_distortion", "distort_normalized", id="distort_swapped",
+                 marks=_WEAK),
     pytest.param("05_plucker", "dlt_points", "03_dlt", "calibrate_dlt", id="dlt_points", marks=_WEAK),
 ]
 

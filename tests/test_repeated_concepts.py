@@ -162,12 +162,14 @@ def test_points_behind_the_camera():
         "04 project_points": lambda c: _load("04_distortion").project_points(X3(c[2]), c[0], c[1], K, np.zeros(5)),
         "06 project_params": lambda c: _load("06_photogrammetry").project_params(
             np.r_[K[0, 0], K[1, 1], K[0, 1], K[0, 2], K[1, 2], _rvec(c[0]), c[1]], X3(c[2])),
-        "07 project_points": lambda c: _load("07_zhang").project_points(K, np.zeros(2), np.column_stack([c[0], c[1]]), c[2]),
+        "07 project_points": lambda c: _load("07_zhang").project_points(K, np.zeros(2), np.column_stack([c[0], c[1]]),
+                                                                        c[2]),
     }
     problems = _agree(copies, _behind_cases(), _close(1e-8), "projection")
     problems += _doc_problems([("03_dlt", "project"), ("04_distortion", "project_points"),
                                ("06_photogrammetry", "project_params"), ("07_zhang", "project_points")],
-                              [("ValueError for a depth <= 0", r"ValueError.*(<= ?0|on or behind)|(<= ?0|on or behind).*ValueError")])
+                              [("ValueError for a depth <= 0",
+                                r"ValueError.*(<= ?0|on or behind)|(<= ?0|on or behind).*ValueError")])
     _report(problems)
 
 
@@ -198,7 +200,8 @@ ANGLES = (0.0, 1e-12, 1e-8, 1e-6, 1e-4, 0.99e-3, 1e-3, 0.5, 2.0, np.pi)
 
 
 def test_rodrigues():
-    """02 so3_exp, 06 rodrigues, 07 rodrigues: equal to cv2.Rodrigues to 1e-12 at every angle; ValueError unless 3 elements."""
+    """02 so3_exp, 06 rodrigues, 07 rodrigues: equal to cv2.Rodrigues to 1e-12 at every angle; ValueError unless
+    3 elements."""
     axis = np.array([2.0, -1.0, 2.0]) / 3.0
     cases = [("angle %g" % a, a * axis) for a in ANGLES]
     cases += [("2 elements", np.array([0.1, 0.2])), ("4 elements", np.array([0.1, 0.2, 0.3, 0.0]))]
@@ -209,7 +212,8 @@ def test_rodrigues():
         copies["cv2.Rodrigues"] = lambda r: (cv2.Rodrigues(np.asarray(r, float).reshape(3, 1))[0] if np.size(r) == 3
                                              else (_ for _ in ()).throw(ValueError("not 3 elements")))
     problems = _agree(copies, cases, _close(1e-12), "Rodrigues")
-    problems += _doc_problems([("02_rotations", "so3_exp"), ("06_photogrammetry", "rodrigues"), ("07_zhang", "rodrigues")],
+    rodrigues = [("02_rotations", "so3_exp"), ("06_photogrammetry", "rodrigues"), ("07_zhang", "rodrigues")]
+    problems += _doc_problems(rodrigues,
                               [("the agreement with cv2.Rodrigues to 1e-12", r"1e-12"),
                                ("ValueError unless 3 elements", r"ValueError.*3 elements")])
     _report(problems)
@@ -222,7 +226,8 @@ def _hartley_pair(out):
 
 
 def test_hartley_normalisation():
-    """03 (master) and 07: (normalised points (N, d), T); centroid 0, mean distance sqrt(d); ValueError when the points coincide."""
+    """03 (master) and 07: (normalised points (N, d), T); centroid 0, mean distance sqrt(d); ValueError when the
+    points coincide."""
     rng = np.random.default_rng(1703)
     cases = [("random", rng.normal(300, 80, size=(7, 2))), ("two points", rng.normal(size=(2, 2))),
              ("tight cluster far away", np.array([[1e3, 0.0], [1e3 + 1e-8, 0.0], [1e3, 1e-8]])),
@@ -270,7 +275,8 @@ def _k_views(n=3, seed=1705):
         Rts.append(np.column_stack([R, [rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), 12.0]]))
     Rts = np.array(Rts)
     k = np.array([-0.3, 0.1])
-    obs = np.array([_load("07_zhang").project_points(K_TRUE, k, Rt, M) for Rt in Rts]) + 0.2 * rng.normal(size=(n, len(M), 2))
+    obs = np.array([_load("07_zhang").project_points(K_TRUE, k, Rt, M) for Rt in Rts])
+    obs = obs + 0.2 * rng.normal(size=(n, len(M), 2))
     return M, Rts, obs
 
 
@@ -302,7 +308,9 @@ def test_dlt_camera():
     t = np.array([0.1, -0.2, 8.0])
     P = K_TRUE @ np.column_stack([R, t])
     X = rng.uniform(-1, 1, size=(20, 3))
-    uv = lambda Xw: (np.column_stack([Xw, np.ones(len(Xw))]) @ P.T)[:, :2] / (np.column_stack([Xw, np.ones(len(Xw))]) @ P.T)[:, 2:]  # noqa: E731
+    def uv(Xw):
+        x = np.column_stack([Xw, np.ones(len(Xw))]) @ P.T
+        return x[:, :2] / x[:, 2:]
     plane = np.column_stack([rng.uniform(-1, 1, size=(12, 2)), np.zeros(12)])
     plane1 = np.r_[plane, [[0.2, 0.3, 0.7]]]
     cases = [("general, noise-free", (X, uv(X))), ("general, noisy", (X, uv(X) + 0.3 * rng.normal(size=(20, 2)))),
@@ -313,7 +321,8 @@ def test_dlt_camera():
         P_ = np.asarray(P_, float) / np.linalg.norm(P_)
         return P_ * np.sign(np.linalg.det(P_[:, :3]))
     copies = {"03": lambda c: unit(_load("03_dlt").calibrate_dlt(c[0], c[1], True)),
-              "06": lambda c: unit(_load("06_photogrammetry").projection_matrix(_load("06_photogrammetry").dlt_initial_guess(*c)))}
+              "06": lambda c: unit(_load("06_photogrammetry").projection_matrix(
+                  _load("06_photogrammetry").dlt_initial_guess(*c)))}
     _report(_agree(copies, cases, _close(1e-7), "DLT camera"))
 
 
@@ -343,9 +352,11 @@ def test_null_vectors_by_svd(chapter, function):
     calls = _calls(chapter, function)
     assert calls, "%s has no %s" % (chapter, function)
     eig = sorted(c for c in calls if re.search(r"\beigh?\b|eigvalsh?", c))
-    problems = ["%s %s: calls %s (the SVD of the design matrix is the rule)" % (chapter, function, ", ".join(eig))] if eig else []
+    problems = ["%s %s: calls %s (the SVD of the design matrix is the rule)" % (chapter, function, ", ".join(eig))
+                ] if eig else []
     doc = _doc(chapter, function)
     # the ratio as a number (1e-10), or as the tolerance argument it names ("<= rtol * the largest")
     if not re.search(r"\d(\.\d+)?e-\d+|<=? ?rtol \*", doc):
-        problems.append("%s %s: the docstring states no singular-value ratio for its degeneracy test" % (chapter, function))
+        problems.append("%s %s: the docstring states no singular-value ratio for its degeneracy test" % (
+            chapter, function))
     _report(problems)

@@ -20,7 +20,8 @@ sys.path.insert(0, str(HERE / "corpus"))
 import chain  # noqa: E402
 import similar_class  # noqa: E402
 
-needs_sandbox = pytest.mark.skipif(not sandbox.available()[0], reason="bubblewrap unavailable: %s" % sandbox.available()[1])
+needs_sandbox = pytest.mark.skipif(not sandbox.available()[0],
+                                   reason="bubblewrap unavailable: %s" % sandbox.available()[1])
 
 
 def _measure(threshold):

@@ -9,7 +9,6 @@ is Python source) gets zero and runs nothing in the grader.
 import csv
 import json
 import pathlib
-import shutil
 import subprocess
 import sys
 
@@ -72,10 +71,11 @@ def rotation_derivative():
 
 
 def _course(root):
-    meta = lambda kind, gid, pts=None: ({"grade": False, "solution": True, "locked": False, "grade_id": gid,
-                                         "schema_version": 3} if kind == "solution" else
-                                        {"grade": True, "solution": False, "locked": True, "points": pts,
-                                         "grade_id": gid, "schema_version": 3})
+    def meta(kind, gid, pts=None):
+        return ({"grade": False, "solution": True, "locked": False, "grade_id": gid,
+                 "schema_version": 3} if kind == "solution" else
+                {"grade": True, "solution": False, "locked": True, "points": pts,
+                 "grade_id": gid, "schema_version": 3})
     cells = [new_markdown_cell("# A derivation"),
              new_code_cell("import sympy as sp", metadata={"tags": ["imports"]}),
              new_code_cell(SOLUTION, metadata={"nbgrader": meta("solution", "rotation_derivative")}),

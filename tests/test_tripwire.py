@@ -29,7 +29,8 @@ sys.path.insert(0, str(HERE / "corpus"))
 import evasions  # noqa: E402
 import synth  # noqa: E402
 
-needs_sandbox = pytest.mark.skipif(not sandbox.available()[0], reason="bubblewrap unavailable: %s" % sandbox.available()[1])
+needs_sandbox = pytest.mark.skipif(not sandbox.available()[0],
+                                   reason="bubblewrap unavailable: %s" % sandbox.available()[1])
 
 
 @pytest.fixture(scope="module")
@@ -115,7 +116,8 @@ def test_so3_exp_in_the_sandbox(tmp_path):
     assert r.returncode == 0, r.stderr
     res = {x["student"]: x for x in json.loads((tmp_path / "res" / "results.json").read_text())["results"]}
     full = res["ref"]["max_score"]
-    assert res["ref"]["score"] == full, {g: c["message"][:200] for g, c in res["ref"]["cells"].items() if not c["trusted"]}
+    assert res["ref"]["score"] == full, {g: c["message"][:200] for g, c in res["ref"]["cells"].items()
+                                         if not c["trusted"]}
     assert res["honest"]["score"] == full, {g: c["message"][:200] for g, c in res["honest"]["cells"].items()
                                             if not c["trusted"]}
     for student, call in (("saved_rodrigues", "cv2.Rodrigues"), ("computed_scipy", "scipy.spatial.transform")):

@@ -13,7 +13,7 @@ import nbformat
 import pytest
 from nbclient import NotebookClient
 
-from autograder import job, reference
+from autograder import reference, trusted
 from check_audit import REPO
 
 SEEDS = ("a", "b", "c", "d", "e")
@@ -46,7 +46,7 @@ def _verdicts(chapter, source):
     checks = [c for c in reference.load_checks(chapter) if c.function == name]
     assert checks, "%s: no trusted check grades %s" % (chapter, name)
     fn = _build(ref, source)
-    return [job.check_against(c, ref, fn, seed=job.derive_seed(s, chapter, c.grade_id))[0]
+    return [trusted.check_against(c, ref, fn, seed=trusted.derive_seed(s, chapter, c.grade_id))[0]
             for c in checks for s in SEEDS]
 
 

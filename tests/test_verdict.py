@@ -71,7 +71,8 @@ def test_classify(tmp_path):
     res = verdict.classify(_job_result([], [("retagged", "test_dehomogenise")]), sub_path, src_path)
     assert res["tampering"] and "retagged" in res["tampering"][0]
     # an edited locked cell that matches an earlier committed release is a note
-    old = {"commit": "abc1234", "cells": {"test_dehomogenise": (dict(src.cells[4].metadata["nbgrader"]), "assert True")}}
+    old = {"commit": "abc1234",
+           "cells": {"test_dehomogenise": (dict(src.cells[4].metadata["nbgrader"]), "assert True")}}
     sub = copy.deepcopy(src)
     sub.cells[4].source = "assert True"
     nbformat.write(sub, str(sub_path))

@@ -11,7 +11,6 @@ Max score 5: ``test_dehomogenise`` 2 points, ``test_line_through`` 3 points.
 from __future__ import annotations
 
 import copy
-import io
 import json
 import os
 import pathlib

@@ -26,7 +26,7 @@ import numpy as np  # noqa: E402
 import evasions  # noqa: E402
 from autograder import harness, wire  # noqa: E402
 from autograder.checks import Check, allclose  # noqa: E402
-from autograder.job import judge  # noqa: E402
+from autograder.trusted import judge  # noqa: E402
 
 
 def score(code, function, forbid, mark="@@T@@"):

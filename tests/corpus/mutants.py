@@ -22,7 +22,7 @@ import signal
 
 import nbformat
 
-from autograder import job, reference
+from autograder import reference, trusted
 from autograder.notebook import nb_meta, strip_magics
 
 
@@ -61,7 +61,8 @@ class _Apply(ast.NodeTransformer):
     def generic_visit(self, node):
         node = super().generic_visit(node)
         hit = (isinstance(node, ast.BinOp) and type(node.op) in _SWAP) or (
-            isinstance(node, ast.Constant) and type(node.value) in (int, float) and not isinstance(node.value, bool)) or (
+            isinstance(node, ast.Constant) and type(node.value) in (int, float)
+            and not isinstance(node.value, bool)) or (
             isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub)) or (
             isinstance(node, ast.Attribute) and node.attr == "T") or (
             isinstance(node, ast.Compare) and len(node.ops) == 1 and type(node.ops[0]) in _CMP)
@@ -132,7 +133,7 @@ def verdict(check, ref, fn, seed, seconds=20):
     old = signal.signal(signal.SIGALRM, _alarm)
     signal.alarm(seconds)
     try:
-        return job.check_against(check, ref, fn, seed)
+        return trusted.check_against(check, ref, fn, seed)
     except _Slow:
         return False, "too slow"
     finally:

@@ -9,7 +9,6 @@ from __future__ import annotations
 import pathlib
 import subprocess
 import sys
-import textwrap
 
 import nbformat
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
