@@ -1,10 +1,11 @@
 """The grader's side of the kernel wire: the cells sent into the student's kernel, and the strict
 parser of what comes back (the code that runs there is :mod:`autograder.kernel_caller`).
 
-The kernel sees only: the wire-format source, the function name, and this
-run's inputs as plain data (never the seed, never the reference, never the
-expected values).  It prints one line ``MARK<wire text>MARK`` on stdout; the
-grader parses it strictly (:func:`parse`).  Anything else is a fail.
+The kernel sees only: the sources of the wire format, the tripwire and the caller, the
+function's name and forbidden names, a random marker, and this run's inputs as plain data
+(never the seed, never the reference, never the expected values).  It prints one line
+``MARK<wire text>MARK`` on stdout per check; the grader parses it strictly (:func:`parse`).
+Anything else is a fail.
 """
 from __future__ import annotations
 
@@ -29,6 +30,7 @@ exec(compile(%(src)r, "<autograder wire>", "exec"), __ag_wire)
 __ag_trip = {"__name__": "autograder_tripwire"}
 exec(compile(%(trip)r, "<autograder tripwire>", "exec"), __ag_trip)
 '''
+
 
 def kernel_source():
     """The kernel-side code sent with the first check: the wire format and the tripwire (as

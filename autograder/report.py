@@ -14,7 +14,6 @@ import pathlib
 import re
 
 import jinja2
-import markupsafe
 import mistune
 
 from .records import DEATH_EVENTS, TIMEOUT_EVENTS, CheckErrorKind, event_kinds
@@ -213,8 +212,8 @@ def _markdown():
 
 def md_to_html(md: str, title="Grading report") -> str:
     """The report's HTML page (templates/report.html.j2) around the Markdown text."""
-    body = markupsafe.Markup(_markdown()(md))
-    return _templates().get_template("report.html.j2").render(title=title, body=body)
+    # the body is HTML already, its text escaped by mistune (the template marks it safe)
+    return _templates().get_template("report.html.j2").render(title=title, body=_markdown()(md))
 
 
 def write_all(out: pathlib.Path, results, problems, meta, similarity=None):
