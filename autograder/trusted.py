@@ -16,7 +16,6 @@ from . import harness, wire
 from .checks import Check, short
 
 CREDIT = {"full": 1.0, "partial": 0.5, "none": 0.0}
-PROXY_CAP = 500          # reference calls answered per proxied check (records.Task.proxy_cap)
 
 
 def derive_seed(run_seed: str, *parts: str) -> int:
@@ -181,7 +180,8 @@ class DependencyProxies:
     change a recorded score; the calls answered per check are capped.
     """
 
-    def __init__(self, plan: dict[str, PlannedCheck], ref, mark: str, cap: int = PROXY_CAP):
+    def __init__(self, plan: dict[str, PlannedCheck], ref, mark: str, cap: int):
+        # cap: reference calls answered per proxied check (records.Task.proxy_cap)
         self.plan, self.ref, self.mark, self.cap = plan, ref, mark, cap
         self.order = list(plan)
         self.passed: dict[str, bool] = {}     # grade id -> its own check passed (without a forbidden call)

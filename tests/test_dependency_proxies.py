@@ -101,7 +101,7 @@ def test_chain_feedback_says_why(chain_run):
     # the forbidden call of line_through is its own, not its dependency's
     cr = chain_run["res"]["cross_and_wrong_toh"]["cells"]["test_line_through"]
     assert cr["points"] == 0 and "numpy.cross" in cr["message"]
-    # the proxy answers at most PROXY_CAP calls per check
+    # the proxy answers at most Task.proxy_cap calls per check
     greedy = chain_run["res"]["greedy"]["cells"]["test_transform_points"]
     assert greedy["points"] == 0 and "too many calls to the reference" in greedy["message"], greedy["message"]
     assert not chain_run["res"]["ref"]["tampering"]
