@@ -15,7 +15,7 @@ import sys
 
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-from test_pacing import CHAPTERS, _meta, _notebook, graded_items, labels  # noqa: E402
+from test_pacing import CHAPTERS, REPO, _meta, _notebook, graded_items, labels  # noqa: E402, F401 - REPO: re-exported for test_instructor_guide.py
 
 
 def chapter_stats(chapter) -> dict:
