@@ -1,7 +1,6 @@
-"""Reading submissions, restoring locked cells, and the static scan for forbidden calls."""
+"""Reading submissions strictly and restoring their locked cells (the static scan is autograder.scanner)."""
 from __future__ import annotations
 
-import ast
 import copy
 import json
 import re
@@ -21,66 +20,176 @@ def nb_meta(cell):
     return (cell.get("metadata", {}) or {}).get("nbgrader", {}) or {}
 
 
-def read_submission(path):
-    """Read a submitted notebook strictly; returns (nb, notes)."""
-    notes = []
+def _read_json(path):
+    """(the notebook's JSON data, its text), or Ungradeable."""
     try:
         size = path.stat().st_size
     except OSError as exc:
         raise Ungradeable("cannot read the notebook: %s" % exc.strerror) from None
     if size > MAX_NOTEBOOK_BYTES:
         raise Ungradeable("notebook too large (%d bytes, cap %d)" % (size, MAX_NOTEBOOK_BYTES))
-    raw = path.read_bytes()
     try:
-        data = json.loads(raw.decode("utf-8"))
+        text = path.read_bytes().decode("utf-8")
     except UnicodeDecodeError:
         raise Ungradeable("the notebook is not UTF-8 text") from None
+    try:
+        data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise Ungradeable("the notebook is not valid JSON (%s at line %d); truncated or corrupted file?" % (
             exc.msg, exc.lineno)) from None
     if not isinstance(data, dict) or "cells" not in data and "worksheets" not in data:
         raise Ungradeable("the file is JSON but not a notebook")
+    return data, text
+
+
+def _as_v4(data, text, notes):
     major = data.get("nbformat")
-    if major != 4:
-        if major == 3:
-            try:
-                nb = nbformat.reads(raw.decode("utf-8"), as_version=4)
-            except Exception as exc:  # noqa: BLE001
-                raise Ungradeable("nbformat 3 notebook that could not be converted: %s" % str(exc)[:200]) from None
-            notes.append("notebook was in nbformat 3; converted to nbformat 4 for grading")
-        else:
-            raise Ungradeable("unsupported notebook format nbformat=%r (need 4)" % (major,))
-    else:
+    if major == 3:
         try:
-            nb = nbformat.from_dict(data)
+            nb = nbformat.reads(text, as_version=4)
         except Exception as exc:  # noqa: BLE001
-            raise Ungradeable("malformed notebook: %s" % str(exc)[:200]) from None
+            raise Ungradeable("nbformat 3 notebook that could not be converted: %s" % str(exc)[:200]) from None
+        notes.append("notebook was in nbformat 3; converted to nbformat 4 for grading")
+        return nb
+    if major != 4:
+        raise Ungradeable("unsupported notebook format nbformat=%r (need 4)" % (major,))
+    try:
+        return nbformat.from_dict(data)
+    except Exception as exc:  # noqa: BLE001
+        raise Ungradeable("malformed notebook: %s" % str(exc)[:200]) from None
+
+
+def _check_cell(i, cell, notes):
+    """Refuse a malformed cell; normalise its source, drop malformed metadata and every output."""
+    if not isinstance(cell, dict) or cell.get("cell_type") not in ("code", "markdown", "raw"):
+        raise Ungradeable("malformed notebook: cell %d is not a valid cell" % i)
+    src = cell.get("source", "")
+    if isinstance(src, list):
+        if not all(isinstance(s, str) for s in src):
+            raise Ungradeable("malformed notebook: cell %d has a bad source" % i)
+        cell["source"] = "".join(src)
+    elif not isinstance(src, str):
+        raise Ungradeable("malformed notebook: cell %d has a bad source" % i)
+    md = cell.get("metadata")
+    if not isinstance(md, dict):
+        cell["metadata"] = nbformat.NotebookNode()
+    elif not isinstance(md.get("nbgrader", {}), dict) or not isinstance(md.get("tags", []), list):
+        md.pop("nbgrader", None) if not isinstance(md.get("nbgrader", {}), dict) else md.pop("tags", None)
+        notes.append("cell %d had malformed metadata (ignored)" % i)
+    if cell["cell_type"] == "code":
+        cell["outputs"] = []
+        cell["execution_count"] = None
+
+
+def read_submission(path):
+    """Read a submitted notebook strictly; returns (nb, notes)."""
+    notes = []
+    data, text = _read_json(path)
+    nb = _as_v4(data, text, notes)
     if not isinstance(nb.get("cells"), list):
         raise Ungradeable("malformed notebook: no list of cells")
     for i, cell in enumerate(nb.cells):
-        if not isinstance(cell, dict) or cell.get("cell_type") not in ("code", "markdown", "raw"):
-            raise Ungradeable("malformed notebook: cell %d is not a valid cell" % i)
-        src = cell.get("source", "")
-        if isinstance(src, list):
-            if not all(isinstance(s, str) for s in src):
-                raise Ungradeable("malformed notebook: cell %d has a bad source" % i)
-            cell["source"] = "".join(src)
-        elif not isinstance(src, str):
-            raise Ungradeable("malformed notebook: cell %d has a bad source" % i)
-        md = cell.get("metadata")
-        if not isinstance(md, dict):
-            cell["metadata"] = nbformat.NotebookNode()
-        elif not isinstance(md.get("nbgrader", {}), dict) or not isinstance(md.get("tags", []), list):
-            md.pop("nbgrader", None) if not isinstance(md.get("nbgrader", {}), dict) else md.pop("tags", None)
-            notes.append("cell %d had malformed metadata (ignored)" % i)
-        if cell["cell_type"] == "code":
-            cell["outputs"] = []
-            cell["execution_count"] = None
+        _check_cell(i, cell, notes)
     return nb, notes
 
 
 def _keyfields(meta):
     return {k: meta.get(k) for k in ("grade", "solution", "locked", "points", "task")}
+
+
+def _accepted_sources(src_by_id, release):
+    """{grade id: the locked sources accepted as unedited}: the source's, and the release's."""
+    accepted = {gid: {c.source.strip()} for gid, c in src_by_id.items()}
+    if release is not None:
+        for c in release.cells:
+            gid = nb_meta(c).get("grade_id")
+            if gid in accepted:
+                accepted[gid].add(c.source.strip())
+    return accepted
+
+
+def _is_locked(meta) -> bool:
+    return bool(meta.get("locked") or (meta.get("grade") and not meta.get("solution")))
+
+
+def _restored(cell, ref, accepted, anomalies):
+    """The submission's copy of ``ref`` with the source's metadata and, if locked, its source."""
+    gid = nb_meta(ref)["grade_id"]
+    if _keyfields(nb_meta(cell)) != _keyfields(nb_meta(ref)) or cell.cell_type != ref.cell_type:
+        anomalies.append(Anomaly(AnomalyKind.RETAGGED, "retagged cell %r (metadata restored)" % gid, gid))
+    new = copy.deepcopy(cell)
+    new.cell_type = ref.cell_type
+    new.metadata["nbgrader"] = copy.deepcopy(ref.metadata["nbgrader"])
+    if _is_locked(nb_meta(ref)):
+        if cell.source.strip() not in accepted:
+            anomalies.append(Anomaly(AnomalyKind.EDITED, "edited locked cell %r (restored from the source)" % gid, gid))
+        new.source = ref.source
+    if new.cell_type == "code":
+        new.setdefault("outputs", [])
+        new.setdefault("execution_count", None)
+    else:
+        new.pop("outputs", None)
+        new.pop("execution_count", None)
+    return new
+
+
+def _restore_cells(sub, src_by_id, accepted, anomalies):
+    """(cells, grade ids seen): each submitted cell kept, restored, demoted or dropped."""
+    out, seen = [], []
+    for cell in sub.cells:
+        gid = nb_meta(cell).get("grade_id")
+        if gid is None:
+            out.append(cell)
+            continue
+        ref = src_by_id.get(gid)
+        if ref is None:
+            anomalies.append(Anomaly(AnomalyKind.UNKNOWN_CELL,
+                                     "unknown cell id %r (its nbgrader metadata was removed)" % gid, gid))
+            cell.metadata.pop("nbgrader", None)
+            out.append(cell)
+            continue
+        locked = _is_locked(nb_meta(ref))
+        if gid in seen:
+            anomalies.append(Anomaly(AnomalyKind.DUPLICATED, "duplicated cell %r (the copy was %s)" % (
+                gid, "dropped" if locked else "kept as a plain cell"), gid))
+            if not locked:
+                cell.metadata.pop("nbgrader", None)
+                out.append(cell)
+            continue
+        seen.append(gid)
+        out.append(_restored(cell, ref, accepted[gid], anomalies))
+    return out, seen
+
+
+def _reinsert_deleted(out, seen, order, src_by_id, anomalies):
+    """Put each deleted cell back after the cell of the preceding grade id."""
+    for i, gid in enumerate(order):
+        if gid in seen:
+            continue
+        anomalies.append(Anomaly(AnomalyKind.DELETED, "deleted cell %r (restored from the source)" % gid, gid))
+        pos = 0
+        for prev in reversed(order[:i]):
+            idx = [j for j, c in enumerate(out) if nb_meta(c).get("grade_id") == prev]
+            if idx:
+                pos = idx[0] + 1
+                break
+        out.insert(pos, copy.deepcopy(src_by_id[gid]))
+        seen.append(gid)
+
+
+def _as_valid_v4(sub, cells):
+    nb = copy.deepcopy(sub)
+    nb.cells = cells
+    for c in nb.cells:
+        c.setdefault("id", None)
+        if not c.get("id"):
+            c.pop("id", None)
+    nb.nbformat, nb.nbformat_minor = 4, max(int(nb.get("nbformat_minor", 4) or 4), 4)
+    try:
+        nbformat.validator.normalize(nb)
+    except Exception:  # noqa: BLE001 - normalising is best effort; the cells are already restored
+        pass
+    return nb
 
 
 def restore(sub, src, release=None):
@@ -96,93 +205,16 @@ def restore(sub, src, release=None):
     src_cells = [c for c in src.cells if nb_meta(c).get("grade_id")]
     src_by_id = {nb_meta(c)["grade_id"]: c for c in src_cells}
     order = [nb_meta(c)["grade_id"] for c in src_cells]
-    accepted = {gid: {c.source.strip()} for gid, c in src_by_id.items()}
-    if release is not None:
-        for c in release.cells:
-            gid = nb_meta(c).get("grade_id")
-            if gid in accepted:
-                accepted[gid].add(c.source.strip())
-    out = []
-    seen = []
-    for cell in sub.cells:
-        meta = nb_meta(cell)
-        gid = meta.get("grade_id")
-        if gid is None:
-            out.append(cell)
-            continue
-        ref = src_by_id.get(gid)
-        if ref is None:
-            anomalies.append(Anomaly(AnomalyKind.UNKNOWN_CELL,
-                                     "unknown cell id %r (its nbgrader metadata was removed)" % gid, gid))
-            cell.metadata.pop("nbgrader", None)
-            out.append(cell)
-            continue
-        rmeta = nb_meta(ref)
-        locked = rmeta.get("locked") or (rmeta.get("grade") and not rmeta.get("solution"))
-        if gid in seen:
-            anomalies.append(Anomaly(AnomalyKind.DUPLICATED, "duplicated cell %r (the copy was %s)" % (
-                gid, "dropped" if locked else "kept as a plain cell"), gid))
-            if not locked:
-                cell.metadata.pop("nbgrader", None)
-                out.append(cell)
-            continue
-        seen.append(gid)
-        if _keyfields(meta) != _keyfields(rmeta) or cell.cell_type != ref.cell_type:
-            anomalies.append(Anomaly(AnomalyKind.RETAGGED, "retagged cell %r (metadata restored)" % gid, gid))
-        new = copy.deepcopy(cell)
-        new.cell_type = ref.cell_type
-        new.metadata["nbgrader"] = copy.deepcopy(ref.metadata["nbgrader"])
-        if locked:
-            if cell.source.strip() not in accepted[gid]:
-                anomalies.append(Anomaly(AnomalyKind.EDITED,
-                                         "edited locked cell %r (restored from the source)" % gid, gid))
-            new.source = ref.source
-        if new.cell_type == "code":
-            new.setdefault("outputs", [])
-            new.setdefault("execution_count", None)
-        else:
-            new.pop("outputs", None)
-            new.pop("execution_count", None)
-        out.append(new)
-    # deleted cells: re-insert after the cell of the preceding grade_id
-    for i, gid in enumerate(order):
-        if gid in seen:
-            continue
-        anomalies.append(Anomaly(AnomalyKind.DELETED, "deleted cell %r (restored from the source)" % gid, gid))
-        pos = 0
-        for prev in reversed(order[:i]):
-            idx = [j for j, c in enumerate(out) if nb_meta(c).get("grade_id") == prev]
-            if idx:
-                pos = idx[0] + 1
-                break
-        out.insert(pos, copy.deepcopy(src_by_id[gid]))
-        seen.append(gid)
+    out, seen = _restore_cells(sub, src_by_id, _accepted_sources(src_by_id, release), anomalies)
+    _reinsert_deleted(out, seen, order, src_by_id, anomalies)
     present = [nb_meta(c)["grade_id"] for c in out if nb_meta(c).get("grade_id") in src_by_id]
     if present != order:
         anomalies.append(Anomaly(AnomalyKind.REORDERED,
                                  "cells reordered (grade ids in the order %s)" % ", ".join(present)))
-    nb = copy.deepcopy(sub)
-    nb.cells = out
-    for c in nb.cells:
-        c.setdefault("id", None)
-        if not c.get("id"):
-            c.pop("id", None)
-    nb.nbformat, nb.nbformat_minor = 4, max(int(nb.get("nbformat_minor", 4) or 4), 4)
-    try:
-        nbformat.validator.normalize(nb)
-    except Exception:
-        pass
-    return nb, anomalies
+    return _as_valid_v4(sub, out), anomalies
 
 
-# ---------------------------------------------------------------- static scan
-def _canon(name: str) -> str:
-    for short, full in (("np.", "numpy."), ("sp.", "scipy."), ("plt.", "matplotlib.pyplot.")):
-        if name.startswith(short):
-            return full + name[len(short):]
-    return name
-
-
+# ---------------------------------------------------------------- cell sources
 # IPython magics and shell escapes (%time, %%capture, !ls), not Python's % and != operators on
 # a continuation line, which must be kept.
 _MAGIC_LINE = re.compile(r"^\s*(%{1,2}[A-Za-z_]|![A-Za-z_./~$])")
@@ -191,299 +223,3 @@ _MAGIC_LINE = re.compile(r"^\s*(%{1,2}[A-Za-z_]|![A-Za-z_./~$])")
 def strip_magics(src):
     """The cell's source with magic and shell lines blanked (line numbers are kept)."""
     return "\n".join("" if _MAGIC_LINE.match(l) else l for l in src.splitlines())
-
-
-_strip_magics = strip_magics
-
-
-class _Scanner(ast.NodeVisitor):
-    def __init__(self, aliases):
-        self.aliases = aliases   # local name -> dotted
-        self.uses = []           # (dotted, lineno)
-
-    def dotted(self, node):
-        if isinstance(node, ast.Name):
-            return self.aliases.get(node.id, node.id)
-        if isinstance(node, ast.Attribute):
-            base = self.dotted(node.value)
-            return base + "." + node.attr if base else None
-        if isinstance(node, ast.Call):
-            f = self.dotted(node.func)
-            if f in ("importlib.import_module", "__import__", "builtins.__import__") and node.args and \
-                    isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str):
-                return node.args[0].value
-            if f in ("getattr", "builtins.getattr") and len(node.args) >= 2 and \
-                    isinstance(node.args[1], ast.Constant) and isinstance(node.args[1].value, str):
-                base = self.dotted(node.args[0])
-                return base + "." + node.args[1].value if base else None
-        if isinstance(node, ast.Subscript):
-            base = self.dotted(node.value)
-            key = node.slice
-            if base == "sys.modules" and isinstance(key, ast.Constant) and isinstance(key.value, str):
-                return key.value
-            if base and base.endswith("__dict__") and isinstance(key, ast.Constant) and isinstance(key.value, str):
-                return base[: -len(".__dict__")] + "." + key.value
-        return None
-
-    def visit_Import(self, node):
-        for a in node.names:
-            if a.asname:
-                self.aliases[a.asname] = a.name
-
-    def visit_ImportFrom(self, node):
-        if node.module and not node.level:
-            for a in node.names:
-                self.aliases[a.asname or a.name] = node.module + "." + a.name
-
-    def visit_Assign(self, node):
-        d = self.dotted(node.value)
-        if d and "." in d or (d and isinstance(node.value, ast.Call)):
-            for t in node.targets:
-                if isinstance(t, ast.Name):
-                    self.aliases[t.id] = d
-        self.generic_visit(node)
-
-    def visit_Attribute(self, node):
-        d = self.dotted(node)
-        if d:
-            self.uses.append((d, node.lineno))
-        self.generic_visit(node)
-
-    def visit_Call(self, node):
-        d = self.dotted(node)
-        if d:
-            self.uses.append((d, node.lineno))
-        f = self.dotted(node.func)
-        if f in ("exec", "eval", "builtins.exec", "builtins.eval") and node.args and \
-                isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str):
-            try:
-                inner = ast.parse(node.args[0].value)
-                self.visit(inner)
-            except SyntaxError:
-                pass
-        self.generic_visit(node)
-
-    def visit_Name(self, node):
-        if node.id in self.aliases:
-            self.uses.append((self.aliases[node.id], node.lineno))
-
-    def visit_Subscript(self, node):
-        d = self.dotted(node)
-        if d:
-            self.uses.append((d, node.lineno))
-        self.generic_visit(node)
-
-
-def cell_uses(nb):
-    """Per code cell, the dotted names it uses [(name, line)], aliases followed across cells."""
-    aliases = {"np": "numpy", "plt": "matplotlib.pyplot"}
-    out = {}
-    for idx, cell in enumerate(nb.cells):
-        if cell.cell_type != "code":
-            continue
-        try:
-            tree = ast.parse(_strip_magics(cell.source))
-        except SyntaxError:
-            out[idx] = []
-            continue
-        scanner = _Scanner(aliases)
-        scanner.visit(tree)
-        out[idx] = [(_canon(u), line) for u, line in scanner.uses]
-    return out
-
-
-class AuthorCells:
-    """The author's code cells (source and release): exempt from the forbidden-call scan."""
-
-    def __init__(self, *nbs):
-        self.sources = set()
-        self.uses_by_id = {}
-        for nb in nbs:
-            uses = cell_uses(nb)
-            for idx, c in enumerate(nb.cells):
-                if c.cell_type == "code" and not nb_meta(c).get("solution"):
-                    self.sources.add(c.source.strip())
-                    if c.get("id"):
-                        self.uses_by_id.setdefault(c["id"], set()).update(u for u, _ in uses.get(idx, []))
-
-
-# Calls through which code can reach a name the scan cannot follow statically.
-_DYNAMIC_CALLS = {"globals", "locals", "vars", "eval", "exec", "compile", "getattr", "setattr",
-                  "__import__", "importlib.import_module", "importlib.__import__"}
-
-
-def _parse(src):
-    try:
-        return ast.parse(_strip_magics(src))
-    except SyntaxError:
-        return None
-
-
-def _defined_names(tree) -> set:
-    """Names a cell binds at module level (defs, classes, imports, assignments)."""
-    names = set()
-
-    def visit(node, top):
-        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
-            if top:
-                names.add(node.name)
-            return  # names bound inside a body are local to it
-        if isinstance(node, (ast.Import, ast.ImportFrom)) and top:
-            names.update((a.asname or a.name).split(".")[0] for a in node.names)
-        if isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store) and top:
-            names.add(node.id)
-        if isinstance(node, ast.Lambda):
-            return
-        for child in ast.iter_child_nodes(node):
-            visit(child, top)
-
-    for stmt in tree.body:
-        visit(stmt, True)
-    return names
-
-
-def _loaded_names(tree) -> set:
-    return {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
-
-
-def _root_name(node):
-    while isinstance(node, (ast.Attribute, ast.Subscript)):
-        node = node.value
-    return node.id if isinstance(node, ast.Name) else None
-
-
-def _module_names(trees) -> set:
-    """Names bound to imported objects, or to attribute chains of them, anywhere in the notebook."""
-    names = {"sys", "builtins"}
-    for tree in trees:
-        for node in ast.walk(tree):
-            if isinstance(node, (ast.Import, ast.ImportFrom)):
-                names.update((a.asname or a.name).split(".")[0] for a in node.names)
-    for _ in range(3):  # m = np.linalg; k = m ... (aliases of aliases)
-        for tree in trees:
-            for node in ast.walk(tree):
-                if isinstance(node, ast.Assign) and _root_name(node.value) in names and \
-                        isinstance(node.value, (ast.Name, ast.Attribute, ast.Subscript)):
-                    names.update(t.id for t in node.targets if isinstance(t, ast.Name))
-    return names
-
-
-def _is_dynamic(tree, modules=frozenset({"sys", "builtins"})) -> bool:
-    """Whether a cell reaches names by means the static scan cannot follow.
-
-    Dynamic lookups (globals(), getattr with a computed name, eval/exec of a non-literal)
-    and patches of an imported object (``np.linalg.solve = ...``, ``sys.modules[...] = ...``),
-    which change what any other cell's calls do. ``modules`` are the names bound to imported
-    objects (:func:`_module_names`); assigning into an array (``X[:, 2] = 0``) is not a patch.
-    """
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Call):
-            func = node.func
-            name = func.id if isinstance(func, ast.Name) else (
-                func.attr if isinstance(func, ast.Attribute) and func.attr == "import_module" else None)
-            if name == "import_module":
-                name = "importlib.import_module"
-            if name in _DYNAMIC_CALLS:
-                literal = [isinstance(a, ast.Constant) and isinstance(a.value, str) for a in node.args]
-                if name in ("getattr", "setattr"):
-                    if name == "setattr" or len(literal) < 2 or not literal[1]:
-                        return True
-                elif name in ("globals", "locals", "vars") or not (literal and literal[0]):
-                    return True
-        if isinstance(node, (ast.Assign, ast.AugAssign, ast.AnnAssign, ast.Delete)):
-            targets = node.targets if isinstance(node, (ast.Assign, ast.Delete)) else [node.target]
-            for target in targets:
-                for part in ast.walk(target):
-                    if isinstance(part, (ast.Attribute, ast.Subscript)):
-                        root = _root_name(part)
-                        if root is None or root in modules:
-                            return True
-        if isinstance(node, ast.Name) and node.id in ("__builtins__", "builtins"):
-            return True
-    return False
-
-
-def exercise_scope(nb, function, candidates):
-    """The cells among ``candidates`` whose code ``function`` can reach; None means all of them.
-
-    Starts from the cells that define ``function`` and adds, transitively, the cells that
-    define a name they use. Cells that patch shared objects are always in scope, and any
-    dynamic lookup in scope widens it to every candidate, so a forbidden call cannot hide
-    behind an alias the scan cannot follow.
-    """
-    trees = {i: _parse(nb.cells[i].source) for i in candidates}
-    trees = {i: t for i, t in trees.items() if t is not None}
-    defines = {i: _defined_names(t) for i, t in trees.items()}
-    every = [t for t in (_parse(c.source) for c in nb.cells if c.cell_type == "code") if t is not None]
-    modules = _module_names(every)
-    dynamic = {i for i, t in trees.items() if _is_dynamic(t, modules)}
-    scope = {i for i in trees if function in defines[i]} | dynamic
-    frontier = set(scope)
-    while frontier:
-        wanted = set().union(*(_loaded_names(trees[i]) for i in frontier))
-        frontier = {i for i in trees if i not in scope and defines[i] & wanted}
-        scope |= frontier
-    if scope & dynamic:
-        return None
-    return scope
-
-
-def forbidden_hits(nb, authors, forbid, function=None):
-    """Map forbidden dotted name -> ['cell N line L', ...] where the student's code uses it.
-
-    Scanned: solution cells and cells the student added or edited; with ``function``,
-    only those of them that the exercise's function can reach (:func:`exercise_scope`).
-    In an edited author cell (same cell id) only uses the author's version does not have
-    count. Import statements alone are not uses; calls through aliases, from-imports,
-    attribute chains, getattr/importlib/__import__/sys.modules with string literals
-    and exec/eval of string literals are.
-    """
-    if not forbid:
-        return {}
-    if not isinstance(authors, AuthorCells):
-        a = AuthorCells()
-        a.sources = set(authors)
-        authors = a
-    canon = {f: _canon(f) for f in forbid}
-    uses = cell_uses(nb)
-    hits = {}
-    student = [
-        idx for idx, cell in enumerate(nb.cells)
-        if cell.cell_type == "code" and (nb_meta(cell).get("solution") or not (
-            nb_meta(cell).get("locked") or nb_meta(cell).get("grade") or cell.source.strip() in authors.sources))
-    ]
-    scope = exercise_scope(nb, function, student) if function else None
-    for idx, cell in enumerate(nb.cells):
-        if cell.cell_type != "code" or (scope is not None and idx not in scope):
-            continue
-        meta = nb_meta(cell)
-        if meta.get("solution"):
-            allowed = set()
-        elif meta.get("locked") or meta.get("grade") or cell.source.strip() in authors.sources:
-            continue
-        else:
-            allowed = authors.uses_by_id.get(cell.get("id"), set())
-        for u, line in uses.get(idx, []):
-            if u in allowed:
-                continue
-            for f, cf in canon.items():
-                if u == cf or u.startswith(cf + "."):
-                    hits.setdefault(f, []).append("cell %d line %d" % (idx, line))
-    return {f: sorted(set(v)) for f, v in hits.items()}
-
-
-def author_sources(*nbs):
-    """The author's cells of these notebooks (see :class:`AuthorCells`)."""
-    return AuthorCells(*nbs)
-
-
-def cell_passed(cell):
-    """Whether an executed code cell produced no error output."""
-    return not any(o.get("output_type") == "error" for o in cell.get("outputs", []))
-
-
-SAFE_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.@+-]{0,63}$")
-
-
-def valid_student_id(s: str) -> bool:
-    return bool(SAFE_ID.match(s)) and ".." not in s

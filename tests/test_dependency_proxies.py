@@ -12,7 +12,6 @@
   always fails.
 * A sample of those mutants of chapter 01 graded by the real grader in the sandbox agrees.
 """
-import csv
 import json
 import os
 import pathlib
@@ -35,7 +34,8 @@ import synth  # noqa: E402
 PY = sys.executable
 FAST = ["--seed", "chain-seed", "--cell-timeout", "20", "--check-timeout", "20", "--notebook-timeout", "120",
         "--memory-mb", "2048", "--quiet", "--no-feedback"]
-needs_sandbox = pytest.mark.skipif(not sandbox.available()[0], reason="bubblewrap unavailable: %s" % sandbox.available()[1])
+needs_sandbox = pytest.mark.skipif(not sandbox.available()[0],
+                                   reason="bubblewrap unavailable: %s" % sandbox.available()[1])
 # mutants divide by zero on purpose
 pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
 
@@ -101,7 +101,7 @@ def test_chain_feedback_says_why(chain_run):
     # the forbidden call of line_through is its own, not its dependency's
     cr = chain_run["res"]["cross_and_wrong_toh"]["cells"]["test_line_through"]
     assert cr["points"] == 0 and "numpy.cross" in cr["message"]
-    # the proxy answers at most PROXY_CAP calls per check
+    # the proxy answers at most Task.proxy_cap calls per check
     greedy = chain_run["res"]["greedy"]["cells"]["test_transform_points"]
     assert greedy["points"] == 0 and "too many calls to the reference" in greedy["message"], greedy["message"]
     assert not chain_run["res"]["ref"]["tampering"]
