@@ -34,7 +34,7 @@ import subprocess
 import time
 
 from . import config, gradebook, intake, job, lms, reference, report, sandbox, verdict
-from .records import Event, EventKind, Status, add_event
+from .records import Event, EventKind, Status, Task, add_event
 
 STATE_VERSION = 1
 
@@ -304,7 +304,7 @@ class Plan:
     layout: str = ""
     items: dict = dataclasses.field(default_factory=dict)     # "student/chapter" -> accepted intake.Item
     refused: list = dataclasses.field(default_factory=list)   # intake.Items not graded, with the reason
-    tasks: list = dataclasses.field(default_factory=list)     # job.grade_one specs: what is graded now
+    tasks: list = dataclasses.field(default_factory=list)     # records.Task: what is graded now
     results: dict = dataclasses.field(default_factory=dict)   # "student/chapter" -> result (reused or new)
     reused: int = 0
     problems: list = dataclasses.field(default_factory=list)  # (who, chapter, text) for the report
@@ -509,14 +509,14 @@ def reusable(p: Plan, key, it, sha):
     return prev if prev["status"] != Status.GRADED or autograded.is_file() else None
 
 
-def task_spec(p: Plan, it, sha) -> dict:
+def task_spec(p: Plan, it, sha) -> Task:
     """What :func:`job.grade_one` needs to grade one submission (plain data: it may cross to a Dask worker)."""
     s = p.settings
-    return {"student": it.student, "chapter": it.chapter, "notebook": str(it.path), "sha256": sha,
-            "seed": "%s:%s" % (p.state["seed"], sha), "solutions_dir": str(p.course.solutions),
-            "release_dir": str(p.course.release), "limits": s.limits().as_dict(), "binds": p.binds,
-            "kernel_env": p.kernel_env, "autograded_dir": str(p.course.autograded), "sandboxed": not p.unsafe,
-            "dependency_credit": s.dependency_credit, "proxies": s.proxies, "proxy_cap": s.proxy_cap}
+    return Task(student=it.student, chapter=it.chapter, notebook=str(it.path), sha256=sha,
+                seed="%s:%s" % (p.state["seed"], sha), solutions_dir=str(p.course.solutions),
+                release_dir=str(p.course.release), limits=s.limits().as_dict(), binds=p.binds,
+                kernel_env=p.kernel_env, autograded_dir=str(p.course.autograded), sandboxed=not p.unsafe,
+                dependency_credit=s.dependency_credit, proxies=s.proxies, proxy_cap=s.proxy_cap)
 
 
 # ------------------------------------------------------------ stage 2: run
@@ -580,11 +580,11 @@ def _progress_bar(total, quiet):
     return tqdm(total=total, unit="nb", desc="grading", file=sys.stderr)
 
 
-def _crashed(spec, exc):
-    return {"student": spec["student"], "chapter": spec["chapter"], "status": Status.ERROR,
+def _crashed(task, exc):
+    return {"student": task.student, "chapter": task.chapter, "status": Status.ERROR,
             "reason": "worker crashed: %s" % exc, "cells": {}, "score": 0.0,
             "max_score": 0.0, "anomalies": [], "events": [], "notes": [], "tampering": [],
-            "sha256": spec["sha256"]}
+            "sha256": task.sha256}
 
 
 def record(p: Plan, res):

@@ -23,6 +23,7 @@ import shutil
 import tempfile
 
 from . import job
+from .records import Task
 
 __all__ = ["pack_spec", "grade_task", "run", "local_cluster"]
 
@@ -30,8 +31,10 @@ __all__ = ["pack_spec", "grade_task", "run", "local_cluster"]
 _WORKER_SLOT = {}
 
 
-def pack_spec(spec: dict) -> dict:
-    """The spec with the submission folder's files as bytes, for a worker without shared disks."""
+def pack_spec(task) -> dict:
+    """The task (a :class:`~autograder.records.Task` or its dict) with the submission folder's files
+    as bytes, for a worker without shared disks."""
+    spec = task.as_dict() if isinstance(task, Task) else dict(task)
     sub = pathlib.Path(spec["notebook"])
     files = {sub.name: sub.read_bytes()}
     total = len(files[sub.name])
@@ -117,16 +120,16 @@ def run(specs, done, scheduler: str | None = None, n_workers: int = 2, progress=
     as_done = as_completed(loop=client.loop)
     try:
         futures = {}
-        for spec in specs:
+        for spec in (s if isinstance(s, Task) else Task.from_dict(s) for s in specs):
             fut = client.submit(grade_task, pack_spec(spec), key="grade-%s-%s-%s" % (
-                spec["student"], spec["chapter"], spec["sha256"][:12]), pure=False)
+                spec.student, spec.chapter, spec.sha256[:12]), pure=False)
             futures[fut] = spec
             as_done.add(fut)
         for fut in as_done:
             spec = futures[fut]
             try:
                 res, text = fut.result()
-                _store_autograded(res, text, spec.get("autograded_dir"))
+                _store_autograded(res, text, spec.autograded_dir)
             except Exception as exc:  # noqa: BLE001 - the task failed on every worker it was given
                 if crashed is None:
                     raise

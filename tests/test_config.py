@@ -99,12 +99,12 @@ def test_file_setting_reaches_the_tasks_and_a_given_flag_beats_it(tiny, tmp_path
     add_config(work, "c.CourseDirectory.root = %r\nc.Autograder.cell_timeout = 7\nc.Autograder.check_timeout = 11\n"
                "c.Autograder.jobs = 3\nc.Autograder.dependency_credit = 0.25\n" % str(work))
     p = cli.plan(args_for(subs, tmp_path / "a", work, "--gradebook", tmp_path / "a.db"))
-    (task,) = p.tasks
+    (task,) = [t.as_dict() for t in p.tasks]
     assert (task["limits"]["cell_timeout"], task["limits"]["check_timeout"]) == (7, 11)
     assert task["dependency_credit"] == "0.25" and p.settings.jobs == 3
     p = cli.plan(args_for(subs, tmp_path / "b", work, "--gradebook", tmp_path / "b.db", "--cell-timeout", 9,
                           "--jobs", 1))
-    (task,) = p.tasks
+    (task,) = [t.as_dict() for t in p.tasks]
     # the flag given wins; the setting whose flag was not given keeps the file's value
     assert (task["limits"]["cell_timeout"], task["limits"]["check_timeout"], p.settings.jobs) == (9, 11, 1)
 
@@ -112,7 +112,7 @@ def test_file_setting_reaches_the_tasks_and_a_given_flag_beats_it(tiny, tmp_path
 def test_defaults_without_any_setting(tiny, tmp_path):
     course, subs = tiny
     p = cli.plan(args_for(subs, tmp_path / "r", course, "--gradebook", tmp_path / "gb.db"))
-    (task,) = p.tasks
+    (task,) = [t.as_dict() for t in p.tasks]
     assert task["limits"] == sandbox.Limits().as_dict()
     assert task["dependency_credit"] == "full" and task["proxies"] is True and p.settings.jobs == 1
 
@@ -120,7 +120,7 @@ def test_defaults_without_any_setting(tiny, tmp_path):
 def test_no_course_binds_unless_configured(tiny, tmp_path):
     course, subs = tiny
     p = cli.plan(args_for(subs, tmp_path / "r", course, "--gradebook", tmp_path / "gb.db"))
-    (task,) = p.tasks
+    (task,) = [t.as_dict() for t in p.tasks]
     dests = [d for _src, d in task["binds"]]
     assert not any(d.startswith(sandbox.HELPERS_MOUNT) for d in dests), dests
     assert not any("camgeo" in s or "camgeo" in d for s, d in task["binds"]), task["binds"]
