@@ -18,7 +18,7 @@ import tempfile
 import time
 
 import nbformat
-from jupyter_client.kernelspec import KernelSpec
+from jupyter_client.kernelspec import KernelSpec, KernelSpecManager, NoSuchKernel
 from jupyter_client.manager import AsyncKernelManager
 from nbclient import NotebookClient
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
@@ -27,6 +27,30 @@ from . import sandbox, wire
 from .records import CellStatus, CheckError, CheckErrorKind, Event, EventKind
 
 GRACE = 10.0
+
+
+SANDBOX_KERNEL = "autograder-sandbox"
+
+
+class SingleSpecManager(KernelSpecManager):
+    """A KernelSpecManager that knows one kernel, ``SANDBOX_KERNEL``: the sandboxed one.
+
+    jupyter_client looks a kernel up by name through its ``kernel_spec_manager``; handing it
+    this manager (and that name) is the supported way to launch a kernel from a spec built
+    at run time, without installing a kernelspec on disk.
+    """
+
+    def __init__(self, spec: KernelSpec, **kw):
+        super().__init__(**kw)
+        self.spec = spec
+
+    def find_kernel_specs(self) -> dict:
+        return {SANDBOX_KERNEL: ""}
+
+    def get_kernel_spec(self, kernel_name: str) -> KernelSpec:
+        if kernel_name != SANDBOX_KERNEL:
+            raise NoSuchKernel(kernel_name)
+        return self.spec
 
 
 class CappedClient(NotebookClient):
@@ -38,6 +62,11 @@ class CappedClient(NotebookClient):
         super().__init__(*a, **kw)
         self._sizes = {}
         self._cut = set()
+
+    def reset_output_cap(self, cell_index: int):
+        """Start counting cell ``cell_index``'s output afresh (an index reused by another cell)."""
+        self._sizes.pop(cell_index, None)
+        self._cut.discard(cell_index)
 
     def output(self, outs, msg, display_id, cell_index):
         size = len(json.dumps(msg.get("content", {}), default=str))
@@ -83,10 +112,8 @@ def _make_km(workdir: pathlib.Path, limits: sandbox.Limits, uid: int, binds, fil
     spec = KernelSpec(argv=argv, display_name="sandbox", language="python",
                       interrupt_mode="message", env={} if sandboxed else {
                           "MPLBACKEND": "Agg", "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"})
-    km = AsyncKernelManager(transport="ipc", ip=str(run / "k"),
-                            connection_file=str(run / "kernel.json"))
-    km._kernel_spec = spec
-    return km
+    return AsyncKernelManager(transport="ipc", ip=str(run / "k"), connection_file=str(run / "kernel.json"),
+                              kernel_spec_manager=SingleSpecManager(spec), kernel_name=SANDBOX_KERNEL)
 
 
 async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandboxed, run: Run,
@@ -175,8 +202,7 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                     continue
                 started = time.monotonic()
                 nb.cells.append(cell)
-                client._sizes.pop(len(nb.cells) - 1, None)
-                client._cut.discard(len(nb.cells) - 1)
+                client.reset_output_cap(len(nb.cells) - 1)
                 pump = asyncio.ensure_future(_pump_stdin(client.kc, gid, stdin)) if stdin is not None else None
                 try:
                     st = await run_cell(cell, len(nb.cells) - 1, limits.check_timeout)
@@ -241,9 +267,3 @@ async def _pump_stdin(kc, key, answer):
             reply = wire.dumps({"raise": "RuntimeError", "msg": "grader error: %s" % exc})
         kc.input(reply)
 
-
-def execute(nb, harness_cells, workdir, limits, uid, binds, files, sandboxed=True):
-    """Run ``nb`` (modified in place: outputs) then the harness cells; returns a :class:`Run`."""
-    run = Run()
-    asyncio.run(_execute(nb, harness_cells, workdir, limits, uid, binds, files, sandboxed, run))
-    return run
