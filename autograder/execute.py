@@ -93,6 +93,8 @@ class Run:
         self.harness_error: dict[str, CheckError] = {}  # grade_id -> why there is no result
         self.check_seconds = {}    # grade_id (and grade_id@ref) -> wall seconds of its harness cell
         self.seconds = 0.0
+        # wall seconds of kernel_start, notebook, checks, shutdown: where a submission's time goes
+        self.phase_seconds: dict[str, float] = {}
 
 
 def _make_km(workdir: pathlib.Path, limits: sandbox.Limits, uid: int, binds, files,
@@ -158,8 +160,16 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
             return CellStatus.ERROR
         return CellStatus.OK
 
+    mark = [t0]
+
+    def phase(name):
+        now = time.monotonic()
+        run.phase_seconds[name] = run.phase_seconds.get(name, 0.0) + now - mark[0]
+        mark[0] = now
+
     try:
         async with client.async_setup_kernel(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL):
+            phase("kernel_start")
             for index, cell in enumerate(nb.cells):
                 if cell.cell_type != "code":
                     continue
@@ -187,6 +197,7 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
             if any(s == CellStatus.NOT_RUN for s in run.cell_status.values()) and not dead:
                 run.events.append(Event(EventKind.CELLS_NOT_RUN, "cells not run: notebook time limit of %.0f s reached"
                                         % limits.notebook_timeout))
+            phase("notebook")
             # trusted-check harness: same kernel, after the notebook; its one result line
             # may be as long as the wire format allows
             client.output_cap = max(limits.output_bytes, wire.MAX_TEXT + 4096)
@@ -234,6 +245,7 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                     more = followup(gid, text)
                     if more is not None:
                         pending.insert(0, more)
+            phase("checks")
     except Exception as exc:  # kernel failed to start etc.
         run.events.append(Event(EventKind.KERNEL_FAILURE,
                                 "kernel failure: %s: %s" % (type(exc).__name__, str(exc)[:300])))
@@ -247,6 +259,7 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                 await km.shutdown_kernel(now=True)
         except Exception:
             pass
+        phase("shutdown")
     run.seconds = time.monotonic() - t0
     return run
 

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import ast
 import copy
+import functools
 import json
 import re
 
@@ -276,13 +277,19 @@ class _Scanner(ast.NodeVisitor):
 
 def cell_uses(nb):
     """Per code cell, the dotted names it uses [(name, line)], aliases followed across cells."""
+    # the scan asks once per check: parse and walk each notebook once (callers only read)
+    return dict(_cell_uses(tuple((cell.cell_type, cell.source) for cell in nb.cells)))
+
+
+@functools.lru_cache(maxsize=64)
+def _cell_uses(cells):
     aliases = {"np": "numpy", "plt": "matplotlib.pyplot"}
     out = {}
-    for idx, cell in enumerate(nb.cells):
-        if cell.cell_type != "code":
+    for idx, (cell_type, source) in enumerate(cells):
+        if cell_type != "code":
             continue
         try:
-            tree = ast.parse(_strip_magics(cell.source))
+            tree = ast.parse(_strip_magics(source))
         except SyntaxError:
             out[idx] = []
             continue
@@ -312,13 +319,16 @@ _DYNAMIC_CALLS = {"globals", "locals", "vars", "eval", "exec", "compile", "getat
                   "__import__", "importlib.import_module", "importlib.__import__"}
 
 
+@functools.lru_cache(maxsize=4096)
 def _parse(src):
+    # cached: one tree per distinct source, shared by the checks of a notebook (never mutated)
     try:
         return ast.parse(_strip_magics(src))
     except SyntaxError:
         return None
 
 
+@functools.lru_cache(maxsize=4096)   # trees come from the _parse cache: keyed by identity
 def _defined_names(tree) -> set:
     """Names a cell binds at module level (defs, classes, imports, assignments)."""
     names = set()
@@ -342,6 +352,7 @@ def _defined_names(tree) -> set:
     return names
 
 
+@functools.lru_cache(maxsize=4096)   # trees come from the _parse cache: keyed by identity
 def _loaded_names(tree) -> set:
     return {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
 
@@ -368,6 +379,12 @@ def _module_names(trees) -> set:
     return names
 
 
+@functools.lru_cache(maxsize=64)
+def _notebook_module_names(sources) -> frozenset:
+    return frozenset(_module_names([t for t in map(_parse, sources) if t is not None]))
+
+
+@functools.lru_cache(maxsize=4096)   # trees come from the _parse cache: keyed by identity
 def _is_dynamic(tree, modules=frozenset({"sys", "builtins"})) -> bool:
     """Whether a cell reaches names by means the static scan cannot follow.
 
@@ -414,8 +431,7 @@ def exercise_scope(nb, function, candidates):
     trees = {i: _parse(nb.cells[i].source) for i in candidates}
     trees = {i: t for i, t in trees.items() if t is not None}
     defines = {i: _defined_names(t) for i, t in trees.items()}
-    every = [t for t in (_parse(c.source) for c in nb.cells if c.cell_type == "code") if t is not None]
-    modules = _module_names(every)
+    modules = _notebook_module_names(tuple(c.source for c in nb.cells if c.cell_type == "code"))
     dynamic = {i for i, t in trees.items() if _is_dynamic(t, modules)}
     scope = {i for i in trees if function in defines[i]} | dynamic
     frontier = set(scope)
