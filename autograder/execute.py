@@ -10,11 +10,14 @@ from __future__ import annotations
 
 import asyncio
 import json
+import multiprocessing.util as mp_util
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 import nbformat
@@ -99,6 +102,7 @@ class Run:
 
 def _make_km(workdir: pathlib.Path, limits: sandbox.Limits, uid: int, binds, files,
              sandboxed: bool, home="/home/student", cwd=None, env=None):
+    """(kernel manager, its run folder: the ZeroMQ sockets, bound read-write into the sandbox)."""
     run = pathlib.Path(tempfile.mkdtemp(prefix="run", dir=workdir))
     kernel_argv = [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}",
                    "--HistoryManager.enabled=False", "--IPKernelApp.trio_loop=False"]
@@ -114,16 +118,172 @@ def _make_km(workdir: pathlib.Path, limits: sandbox.Limits, uid: int, binds, fil
     spec = KernelSpec(argv=argv, display_name="sandbox", language="python",
                       interrupt_mode="message", env={} if sandboxed else {
                           "MPLBACKEND": "Agg", "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"})
-    return AsyncKernelManager(transport="ipc", ip=str(run / "k"), connection_file=str(run / "kernel.json"),
-                              kernel_spec_manager=SingleSpecManager(spec), kernel_name=SANDBOX_KERNEL)
+    km = AsyncKernelManager(transport="ipc", ip=str(run / "k"), connection_file=str(run / "kernel.json"),
+                            kernel_spec_manager=SingleSpecManager(spec), kernel_name=SANDBOX_KERNEL)
+    return km, run
+
+
+# A second uid per worker slot: the kernel started ahead never shares a uid (and so the
+# RLIMIT_NPROC count) with the kernel of the submission being graded.
+AHEAD_UID_OFFSET = 10000
+
+# Run in the fresh kernel before any student code: brings the submission's files from the
+# run folder into the kernel's HOME and enters the submission's folder. Trusted, and in a
+# namespace of its own: it leaves no name in the notebook's.
+_ENTER = r'''
+def enter(src, dest, names, start):
+    import os, shutil, sys
+    os.makedirs(dest, exist_ok=True)
+    for i, name in enumerate(names):
+        shutil.copyfile(os.path.join(src, str(i)), os.path.join(dest, name))
+    os.chdir(dest)
+    sys.path[:] = [dest if p == start else p for p in sys.path]
+enter(%r, %r, %r, %r)
+'''
+
+
+class Kernel:
+    """A started sandboxed kernel for one submission, and the folder it owns (removed with it)."""
+
+    def __init__(self, km, folder: pathlib.Path, run: pathlib.Path, home: str):
+        self.km, self.folder, self.run, self.home = km, folder, run, home
+
+    async def close(self):
+        try:
+            if await self.km.is_alive():
+                await self.km.shutdown_kernel(now=True)
+        except Exception:  # noqa: BLE001 - already gone
+            pass
+        shutil.rmtree(self.folder, ignore_errors=True)
+
+    async def enter(self, kc, files, cwd, timeout):
+        """Copy the submission's files in and make ``cwd`` the kernel's working folder."""
+        inbox = self.run / "in"
+        inbox.mkdir(mode=0o755)
+        for i, (src, _dest) in enumerate(files):
+            shutil.copyfile(src, inbox / str(i))
+            os.chmod(inbox / str(i), 0o644)
+        names = [os.path.basename(dest) for _src, dest in files]
+        code = "exec(compile(%r, '<autograder setup>', 'exec'), {})" % (
+            _ENTER % (str(inbox), cwd, names, self.home))
+        reply = await kc.execute_interactive(code, silent=True, store_history=False, timeout=timeout,
+                                             output_hook=lambda msg: None)
+        if reply.get("content", {}).get("status") != "ok":
+            raise RuntimeError("the sandbox setup failed in the kernel")
+        shutil.rmtree(inbox, ignore_errors=True)
+
+
+class Runner:
+    """One worker's event loop; starts each sandboxed kernel while the previous submission runs.
+
+    A kernel started ahead is student-independent (an empty HOME, the run's binds, limits and
+    environment) and serves exactly one submission: it is taken by the next run of this
+    worker, which copies its submission's files in before any cell runs, and is shut down at
+    the end of that run. It runs under the slot's second uid.
+    """
+
+    def __init__(self, ahead: bool = True):
+        self.loop = asyncio.new_event_loop()
+        self.ahead = ahead
+        self._next = None          # (settings key, task -> Kernel)
+        self._turn = 0
+
+    def run(self, coro):
+        return self.loop.run_until_complete(coro)
+
+    async def kernel(self, key, start) -> Kernel:
+        """The kernel started ahead for ``key``, or a new one; then starts the next one."""
+        pending, self._next = self._next, None
+        kernel = None
+        if pending is not None:
+            kernel = await _settled(pending[1])
+            if kernel is not None and (pending[0] != key or not await kernel.km.is_alive()):
+                await kernel.close()
+                kernel = None
+        if kernel is None:
+            kernel = await start(self._uid_turn())
+        if self.ahead:
+            self._next = (key, self.loop.create_task(start(self._uid_turn())))
+        return kernel
+
+    def _uid_turn(self):
+        self._turn += 1
+        return AHEAD_UID_OFFSET * (self._turn % 2)
+
+    async def settle(self):
+        """Let the kernel being started ahead finish launching (nothing left mid-way between runs)."""
+        if self._next is not None:
+            await asyncio.wait([self._next[1]])
+
+    def close(self):
+        pending, self._next = self._next, None
+        if self.loop.is_closed() or self.loop.is_running():
+            return
+        if pending is not None:
+            kernel = self.run(_settled(pending[1]))
+            if kernel is not None:
+                self.run(kernel.close())
+        self.loop.close()
+
+
+async def _settled(task):
+    try:
+        return await task
+    except Exception:  # noqa: BLE001 - a kernel that failed to start ahead is started again in its run
+        return None
+
+
+_RUNNERS: dict = {}
+
+
+def worker_runner() -> Runner:
+    """This process's (and thread's) runner; a forked worker makes its own."""
+    key = (os.getpid(), threading.get_ident())
+    runner = _RUNNERS.get(key)
+    if runner is None:
+        for stale in [k for k in _RUNNERS if k[0] != key[0]]:
+            del _RUNNERS[stale]          # inherited from the parent process: its kernels are not ours
+        runner = _RUNNERS[key] = Runner()
+        # a pool worker ends through multiprocessing's exit hook (atexit in a plain process)
+        mp_util.Finalize(runner, runner.close, exitpriority=10)
+    return runner
+
+
+async def _start_sandboxed(scratch, limits, uid, binds, env, home="/home/student") -> Kernel:
+    folder = pathlib.Path(tempfile.mkdtemp(prefix="ag-kernel-", dir=scratch))
+    try:
+        os.chmod(folder, 0o711)
+        km, run = _make_km(folder, limits, uid, binds, [], True, home=home, cwd=home, env=env)
+        await km.start_kernel(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=str(folder))
+    except BaseException:
+        shutil.rmtree(folder, ignore_errors=True)
+        raise
+    return Kernel(km, folder, run, home)
 
 
 async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandboxed, run: Run,
-                   skip=(), cwd=None, env=None, followup=None, stdin=None):
+                   skip=(), cwd=None, env=None, followup=None, stdin=None, runner=None):
     """``followup(key, stdout_text)`` may return (key, cell) to run next (a check run again
     with dependency proxies); ``stdin(key, prompt)`` answers the kernel's input requests
-    during the harness cells (the proxies' questions), returning the reply text."""
-    km = _make_km(workdir, limits, uid, binds, files, sandboxed, cwd=cwd, env=env)
+    during the harness cells (the proxies' questions), returning the reply text.
+    With a ``runner`` the sandboxed kernel is the one it started ahead (see :class:`Runner`)."""
+    t0 = time.monotonic()
+    kernel = None
+    if sandboxed and runner is not None:
+        key = json.dumps([uid, binds, limits.as_dict(), env], sort_keys=True, default=str)
+        scratch = str(pathlib.Path(workdir).parent)
+
+        def start(offset):
+            return _start_sandboxed(scratch, limits, uid + offset, binds, env)
+        try:
+            kernel = await runner.kernel(key, start)
+        except Exception as exc:  # noqa: BLE001 - reported as the kernel failing, as below
+            _kernel_failed(run, harness_cells, exc)
+            run.seconds = time.monotonic() - t0
+            return run
+        km = kernel.km
+    else:
+        km, _run_dir = _make_km(workdir, limits, uid, binds, files, sandboxed, cwd=cwd, env=env)
     client = CappedClient(nb, km=km, timeout=int(limits.cell_timeout), allow_errors=True,
                           interrupt_on_timeout=True, startup_timeout=int(limits.kernel_start_timeout),
                           record_timing=False, iopub_timeout=4,
@@ -131,7 +291,6 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
     client.output_cap = limits.output_bytes
     client.shutdown_kernel = "immediate"
     deadline = time.monotonic() + limits.notebook_timeout
-    t0 = time.monotonic()
     dead = False
 
     async def run_cell(cell, index, timeout):
@@ -169,6 +328,8 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
 
     try:
         async with client.async_setup_kernel(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL):
+            if kernel is not None:
+                await kernel.enter(client.kc, files, cwd or kernel.home, limits.kernel_start_timeout)
             phase("kernel_start")
             for index, cell in enumerate(nb.cells):
                 if cell.cell_type != "code":
@@ -247,21 +408,31 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
                         pending.insert(0, more)
             phase("checks")
     except Exception as exc:  # kernel failed to start etc.
-        run.events.append(Event(EventKind.KERNEL_FAILURE,
-                                "kernel failure: %s: %s" % (type(exc).__name__, str(exc)[:300])))
-        for gid, _ in harness_cells:
-            run.harness.setdefault(gid, None)
-            run.harness_error.setdefault(gid, CheckError(CheckErrorKind.KERNEL_FAILED,
-                                                         "the kernel failed (%s)" % type(exc).__name__))
+        _kernel_failed(run, harness_cells, exc)
     finally:
-        try:
-            if await km.is_alive():
-                await km.shutdown_kernel(now=True)
-        except Exception:
-            pass
+        if client.kc is not None:
+            client.kc.stop_channels()
+        if kernel is not None:
+            await kernel.close()
+            await runner.settle()
+        else:
+            try:
+                if await km.is_alive():
+                    await km.shutdown_kernel(now=True)
+            except Exception:
+                pass
         phase("shutdown")
     run.seconds = time.monotonic() - t0
     return run
+
+
+def _kernel_failed(run: Run, harness_cells, exc):
+    run.events.append(Event(EventKind.KERNEL_FAILURE,
+                            "kernel failure: %s: %s" % (type(exc).__name__, str(exc)[:300])))
+    for gid, _ in harness_cells:
+        run.harness.setdefault(gid, None)
+        run.harness_error.setdefault(gid, CheckError(CheckErrorKind.KERNEL_FAILED,
+                                                     "the kernel failed (%s)" % type(exc).__name__))
 
 
 async def _pump_stdin(kc, key, answer):

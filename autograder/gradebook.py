@@ -18,7 +18,7 @@ import sys
 import warnings
 
 import nbformat
-from nbgrader.api import Gradebook, MissingEntry
+from nbgrader.api import Comment, Grade, GradeCell, Gradebook, MissingEntry, SolutionCell
 from nbgrader.preprocessors import (CheckCellMetadata, ClearOutput, ClearSolutions,
                                     ComputeChecksums, LockCells, SaveCells)
 
@@ -94,6 +94,29 @@ def backup(db_url, when=None):
     return dest
 
 
+def _create_if_new(db_url):
+    """Create a new SQLite gradebook as nbgrader's Gradebook does, with the schema version read
+    in this process: nbgrader asks a subprocess (``alembic heads``), seconds at each new gradebook."""
+    path = sqlite_path(db_url)
+    if path is None or (os.path.exists(path) and os.path.getsize(path) > 0):
+        return
+    import nbgrader
+    import sqlalchemy
+    from alembic.script import ScriptDirectory
+    from nbgrader.api import Base
+    head = ScriptDirectory(os.path.join(os.path.dirname(nbgrader.__file__), "alembic")).get_current_head()
+    engine = sqlalchemy.create_engine(db_url, future=True)
+    try:
+        with engine.begin() as con:
+            if sqlalchemy.inspect(con).get_table_names():
+                return
+            Base.metadata.create_all(bind=con)
+            con.execute(sqlalchemy.text("CREATE TABLE alembic_version (version_num VARCHAR(32) NOT NULL)"))
+            con.execute(sqlalchemy.text("INSERT INTO alembic_version (version_num) VALUES (:v)"), {"v": head})
+    finally:
+        engine.dispose()
+
+
 def register(db_url, chapter, source_path, course_id="default_course", duedate=None):
     """Record assignment ``chapter`` and its cells (idempotent). Returns a note or ''.
 
@@ -103,6 +126,7 @@ def register(db_url, chapter, source_path, course_id="default_course", duedate=N
     nb = nbformat.read(str(source_path), as_version=4)
     resources = {"nbgrader": {"notebook": chapter, "assignment": chapter, "db_url": db_url,
                               "course_id": course_id}}
+    _create_if_new(db_url)
     with Gradebook(db_url, course_id=course_id) as gb:
         gb.update_or_create_assignment(chapter, **({"duedate": duedate} if duedate is not None else {}))
     try:
@@ -128,29 +152,28 @@ def record(db_url, result, course_id="default_course", timestamp=None, penalty_m
 
 def _record(db_url, result, course_id, timestamp, penalty_method="none"):
     ch, student = result["chapter"], result["student"]
+    graded = result["status"] == "graded"
     with Gradebook(db_url, course_id=course_id) as gb:
         gb.update_or_create_student(student)
         kw = {}
         if timestamp is not None:
             kw["timestamp"] = timestamp
-        gb.update_or_create_submission(ch, student, **kw)
-        for gid, cell in result.get("cells", {}).items():
-            try:
-                grade = gb.find_grade(gid, ch, ch, student)
-            except MissingEntry:
-                continue
-            grade.auto_score = float(cell.get("points", 0.0)) if result["status"] == "graded" else 0.0
-            grade.needs_manual_grade = grade.manual_score is not None
-            fn = cell.get("function")
-            if fn:
-                try:
-                    comment = gb.find_comment(fn, ch, ch, student)
+        sub = gb.update_or_create_submission(ch, student, **kw)
+        # the main process records every result: two queries for all of a notebook's grades and
+        # comments instead of two per cell, and one commit
+        grades, comments = _grades_and_comments(gb, ch, student)
+        with gb.db.no_autoflush:
+            for gid, cell in result.get("cells", {}).items():
+                grade = grades.get(gid)
+                if grade is None:
+                    continue
+                grade.auto_score = float(cell.get("points", 0.0)) if graded else 0.0
+                grade.needs_manual_grade = grade.manual_score is not None
+                comment = comments.get(cell.get("function") or "")
+                if comment is not None:
                     comment.auto_comment = "Trusted check %s: %s" % (
                         "passed" if cell.get("trusted") else "failed", cell.get("message", ""))
-                except MissingEntry:
-                    pass
         gb.db.commit()
-        sub = gb.find_submission(ch, student)
         late = float(sub.total_seconds_late or 0)
         penalty = 0.0
         if late > 0 and penalty_method != "none":
@@ -161,6 +184,19 @@ def _record(db_url, result, course_id, timestamp, penalty_method="none"):
                 penalty += nb.late_submission_penalty
             gb.db.commit()
         return late, penalty
+
+
+def _grades_and_comments(gb, chapter, student):
+    """({grade cell name: Grade}, {solution cell name: Comment}) of a student's chapter notebook."""
+    try:
+        nb = gb.find_submission_notebook(chapter, chapter, student)
+    except MissingEntry:
+        return {}, {}
+    grades = dict((name, g) for g, name in gb.db.query(Grade, GradeCell.name)
+                  .join(GradeCell, GradeCell.id == Grade.cell_id).filter(Grade.notebook_id == nb.id))
+    comments = dict((name, c) for c, name in gb.db.query(Comment, SolutionCell.name)
+                    .join(SolutionCell, SolutionCell.id == Comment.cell_id).filter(Comment.notebook_id == nb.id))
+    return grades, comments
 
 
 def read_timestamp(sub_dir: pathlib.Path):

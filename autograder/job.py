@@ -324,13 +324,14 @@ def _grade(spec, res):
 
 
 def _run(nb, hcells, work, limits, binds, files, spec, skip=(), followup=None, stdin=None):
-    from .execute import Run, _execute
-    import asyncio
+    from .execute import Run, _execute, worker_runner
     run = Run()
-    asyncio.run(_execute(nb, hcells, work, limits, _SLOT["uid"], binds, files,
-                         spec.get("sandboxed", True), run, skip=skip,
-                         cwd="/home/student/%s" % spec["chapter"], env=spec.get("kernel_env"),
-                         followup=followup, stdin=stdin))
+    # the worker's runner keeps one event loop and has this run's kernel started already
+    runner = worker_runner()
+    runner.run(_execute(nb, hcells, work, limits, _SLOT["uid"], binds, files,
+                        spec.get("sandboxed", True), run, skip=skip,
+                        cwd="/home/student/%s" % spec["chapter"], env=spec.get("kernel_env"),
+                        followup=followup, stdin=stdin, runner=runner))
     return run
 
 
