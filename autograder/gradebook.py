@@ -8,6 +8,7 @@ so checksums match).  ``record`` adds the student and the submission and sets
 """
 from __future__ import annotations
 
+import contextlib
 import datetime
 import os
 import pathlib
@@ -18,6 +19,8 @@ import sys
 import warnings
 
 import nbformat
+from sqlalchemy import event
+from sqlalchemy.engine import Engine
 from nbgrader.api import Comment, Grade, GradeCell, Gradebook, MissingEntry, SolutionCell
 from nbgrader.preprocessors import (CheckCellMetadata, ClearOutput, ClearSolutions,
                                     ComputeChecksums, LockCells, SaveCells)
@@ -127,16 +130,37 @@ def register(db_url, chapter, source_path, course_id="default_course", duedate=N
     resources = {"nbgrader": {"notebook": chapter, "assignment": chapter, "db_url": db_url,
                               "course_id": course_id}}
     _create_if_new(db_url)
-    with Gradebook(db_url, course_id=course_id) as gb:
-        gb.update_or_create_assignment(chapter, **({"duedate": duedate} if duedate is not None else {}))
-    try:
-        for pp in (LockCells(), ClearSolutions(), ClearOutput(), CheckCellMetadata(), ComputeChecksums(), SaveCells()):
-            nb, resources = pp.preprocess(nb, resources)
-    except RuntimeError as exc:
-        # cells added or removed after submissions were recorded: keep the gradebook's cells
-        return ("gradebook: %s; the gradebook keeps the old cells (README, 'Adding an exercise "
-                "after release')" % exc)
+    with _unsynced_sqlite():
+        with Gradebook(db_url, course_id=course_id) as gb:
+            gb.update_or_create_assignment(chapter, **({"duedate": duedate} if duedate is not None else {}))
+        try:
+            for pp in (LockCells(), ClearSolutions(), ClearOutput(), CheckCellMetadata(), ComputeChecksums(),
+                       SaveCells()):
+                nb, resources = pp.preprocess(nb, resources)
+        except RuntimeError as exc:
+            # cells added or removed after submissions were recorded: keep the gradebook's cells
+            return ("gradebook: %s; the gradebook keeps the old cells (README, 'Adding an exercise "
+                    "after release')" % exc)
     return ""
+
+
+@contextlib.contextmanager
+def _unsynced_sqlite():
+    """SQLite connections opened meanwhile do not wait for the disk at each commit.
+
+    nbgrader's SaveCells commits once per cell: with a disk sync each, registering three
+    chapters took seconds of every run. What it writes is the assignment's structure, rebuilt
+    from the source notebooks by any run, and a backup of the gradebook was made before; a
+    crash of the operating system meanwhile (not of this process) could cost the file.
+    """
+    def unsynced(dbapi_connection, _record):
+        if isinstance(dbapi_connection, sqlite3.Connection):
+            dbapi_connection.execute("PRAGMA synchronous = OFF")
+    event.listen(Engine, "connect", unsynced)
+    try:
+        yield
+    finally:
+        event.remove(Engine, "connect", unsynced)
 
 
 def record(db_url, result, course_id="default_course", timestamp=None, penalty_method="none"):

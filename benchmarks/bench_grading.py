@@ -1,8 +1,8 @@
 """Seconds per submission: raw nbclient, stock ``nbgrader autograde``, this grader (--jobs 1, 2,
 a local Dask cluster of 2 workers), and a projection for large classes.
 
-Not a timed test.  On the same submissions in one run (half the reference solution, half the
-blank release, of each chapter), in a throw-away nbgrader course folder:
+Not a timed test.  On the same submissions in one run (a third the reference solution, a third
+the blank release, a third half-solved, of each chapter), in a throw-away nbgrader course folder:
 
 1. raw execution of each submitted notebook with nbclient (no sandbox, no grading): the limit;
 2. stock ``nbgrader autograde`` (its own kernel per notebook, unsandboxed, serial);
@@ -10,8 +10,15 @@ blank release, of each chapter), in a throw-away nbgrader course folder:
    gradebook, report; feedback off so that it does the same work as autograde);
 4. ``--cluster local --jobs 2`` (the same on a local Dask cluster of two workers).
 
-Usage: ``python benchmarks/bench_grading.py [--chapters 01_frames,04_distortion,05_plucker]
-[--n 20] [--json out.json]`` (``--n`` submissions per chapter).
+Each contender but stock autograde runs ``--repeat`` times (the machine may be shared: the load
+average is printed with every figure).  Then the main process's serial work per result
+(recording into the gradebook, rewriting state.json) is replayed on the results of the
+``--jobs 1`` run, and the projection for 1,000 and 10,000 submissions is printed, as markdown
+(``--out`` also saves it).
+
+Usage: ``python benchmarks/bench_grading.py [--chapters 01_frames,04_distortion,06_photogrammetry]
+[--n 20] [--repeat 2] [--out benchmarks/results/bench_grading.md] [--json out.json]``
+(``--n`` submissions per chapter).
 """
 from __future__ import annotations
 
@@ -20,6 +27,7 @@ import json
 import os
 import pathlib
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -28,6 +36,11 @@ import time
 REPO = pathlib.Path(__file__).resolve().parent.parent
 PY = sys.executable
 BIN = pathlib.Path(PY).parent
+RAW = "nbclient (raw execution)"
+STOCK = "nbgrader autograde (stock)"
+JOBS1, JOBS2, DASK2 = "autograder --jobs 1", "autograder --jobs 2", "autograder, Dask 2 workers"
+GRADER_RUNS = ((JOBS1, ["--jobs", "1"]), (JOBS2, ["--jobs", "2"]), (DASK2, ["--cluster", "local", "--jobs", "2"]))
+SIZES, CORES = (1_000, 10_000), (2, 8, 32, 128)
 
 
 def make_course(root: pathlib.Path, chapters):
@@ -56,14 +69,32 @@ def run(cmd, cwd=None, env=None):
     return r
 
 
+def half_solved(solution, release):
+    """The release with the first half of its solution cells answered as the reference does."""
+    import nbformat
+    nb = nbformat.read(str(release), as_version=4)
+    ref = {c.metadata.get("nbgrader", {}).get("grade_id"): c.source
+           for c in nbformat.read(str(solution), as_version=4).cells}
+    answers = [c for c in nb.cells if c.metadata.get("nbgrader", {}).get("solution")]
+    for cell in answers[: len(answers) // 2]:
+        cell.source = ref.get(cell.metadata["nbgrader"].get("grade_id"), cell.source)
+    return nb
+
+
 def make_submissions(root: pathlib.Path, chapters, n: int):
+    import nbformat
     subs = root / "submitted"
     for ch, i in ((ch, i) for ch in chapters for i in range(n)):
-        student = "s%02d" % i
-        src = root / ("solutions" if i % 2 == 0 else "notebooks") / ch / ("%s.ipynb" % ch)
-        d = subs / student / ch
+        d = subs / ("s%02d" % i) / ch
         d.mkdir(parents=True)
-        shutil.copy(src, d / ("%s.ipynb" % ch))
+        solution = root / "solutions" / ch / ("%s.ipynb" % ch)
+        release = root / "notebooks" / ch / ("%s.ipynb" % ch)
+        if i % 3 == 0:
+            shutil.copy(solution, d / ("%s.ipynb" % ch))
+        elif i % 3 == 1:
+            shutil.copy(release, d / ("%s.ipynb" % ch))
+        else:
+            nbformat.write(half_solved(solution, release), str(d / ("%s.ipynb" % ch)))
     return subs
 
 
@@ -78,24 +109,99 @@ def bench_nbclient(subs):
     return time.perf_counter() - t0
 
 
-def projection(per_sub_one, speedup2, sizes=(1_000, 10_000), cores=(2, 16, 64, 256)):
-    """Hours to grade a class on N cores, from the measured figures.
+def load():
+    return "%.1f" % os.getloadavg()[0]
 
-    Per core the rate is that of --jobs 1; the parallel efficiency measured at two workers
-    (speed-up / 2) is assumed to hold per node of two cores, which is optimistic for a shared
-    file system and pessimistic for nodes with more memory bandwidth: a planning figure.
+
+def replay_serial_work(course, results_dir, db_path):
+    """Seconds per result of the main process's own work: gradebook record + state.json rewrite.
+
+    Replayed on the results of a finished run, into a copy of its gradebook (the records are
+    updates then, as in a re-run; a first record also creates the submission's rows).
     """
-    eff = min(1.0, speedup2 / 2)
+    sys.path.insert(0, str(REPO))
+    from autograder import gradebook
+    results = [r for r in json.loads((results_dir / "results.json").read_text())["results"]
+               if r["status"] == "graded"]
+    copy = db_path.with_name("replay.db")
+    shutil.copy(db_path, copy)
+    url = gradebook.db_url_for(course, str(copy))
+    t0 = time.perf_counter()
+    for r in results:
+        gradebook.record(url, r)
+    t_record = (time.perf_counter() - t0) / len(results)
+    tmp = results_dir / "state.replay"
+    state_at = {}
+    for size in SIZES:
+        # state.json is rewritten whole after each result: on average with half the class in it
+        big = {"version": 1, "seed": "x", "results": {
+            "s%05d/%s" % (i, r["chapter"]): r for i, r in zip(range(size // 2), _cycle(results, size // 2))}}
+        t0 = time.perf_counter()
+        for _ in range(3):
+            tmp.write_text(json.dumps(big, default=str))
+        state_at[size] = (time.perf_counter() - t0) / 3
+    tmp.unlink()
+    return {"record": t_record, "state_at": state_at, "results": len(results)}
+
+
+def _cycle(items, n):
+    for i in range(n):
+        yield items[i % len(items)]
+
+
+def projection(per_core, fixed, serial):
+    """Hours to grade N submissions on C cores (Amdahl, conservative).
+
+    T = fixed + N * (record + a state.json rewrite with N/2 results) + N * per_core / C:
+    per_core is the measured seconds per submission and core with every core busy (the
+    --jobs 2 run on 2 cores); the main process's per-result work is counted as serial,
+    not overlapped with the workers (in a run it mostly is).
+    """
     rows = []
-    for n in sizes:
-        rows.append((n, [n * per_sub_one / (c * eff) / 3600 for c in cores]))
-    return cores, rows
+    for n in SIZES:
+        s = serial["record"] + serial["state_at"][n]
+        rows.append((n, s, [(fixed + n * s + n * per_core / c) / 3600 for c in CORES]))
+    return rows
+
+
+def markdown(meta, figures, serial, rows, per_core, fixed):
+    raw = statistics.mean(figures[RAW]["seconds"])
+    one = statistics.mean(figures[JOBS1]["seconds"])
+    n = meta["n"]
+    out = ["# Grading benchmark (benchmarks/bench_grading.py)", "",
+           "%s; chapters %s, %d submissions (a third reference, a third blank, a third half-solved), "
+           "%d CPUs; load average before each run in brackets." % (
+               meta["when"], ", ".join(meta["chapters"]), n, os.cpu_count()), "",
+           "| | s/submission (each run) | mean | vs raw | speed-up over --jobs 1 |",
+           "|---|---|---|---|---|"]
+    for label, f in figures.items():
+        each = ", ".join("%.2f [%s]" % (s / n, ld) for s, ld in zip(f["seconds"], f["load"]))
+        mean = statistics.mean(f["seconds"])
+        speed = "%.2f" % (one / mean) if label in (JOBS2, DASK2) else ""
+        out.append("| %s | %s | %.2f | %.2fx | %s |" % (label, each, mean / n, mean / raw, speed))
+    out += ["", "Main process, per result (replayed on the graded results of the --jobs 1 run): gradebook "
+            "record %.3f s; state.json rewrite %s (it is rewritten whole after each result). Fixed cost of "
+            "a run (start-up, gradebook registration, report; --jobs 1 time less the workers' seconds): "
+            "%.1f s." % (serial["record"], ", ".join("%.3f s with %d results" % (v, k // 2)
+                                                     for k, v in serial["state_at"].items()), fixed), "",
+            "## Projection: hours to grade", "",
+            "Assumes: %.2f s per submission and core with every core busy (measured: --jobs 2 on this "
+            "%d-core machine), the main process's per-result work serial (Amdahl: gradebook record plus "
+            "a state.json rewrite that grows with the class), the fixed cost once; no shared-file-system "
+            "or scheduler limits. A planning figure." % (per_core, os.cpu_count()), "",
+            "| submissions | serial s/result | " + " | ".join("%d cores" % c for c in CORES) + " |",
+            "|---|---|" + "---|" * len(CORES)]
+    for size, s, hours in rows:
+        out.append("| %d | %.3f | %s |" % (size, s, " | ".join("%.2f" % h for h in hours)))
+    return "\n".join(out) + "\n"
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--chapters", default="01_frames,04_distortion,05_plucker")
-    ap.add_argument("--n", type=int, default=20, help="submissions per chapter (half reference, half blank)")
+    ap.add_argument("--chapters", default="01_frames,04_distortion,06_photogrammetry")
+    ap.add_argument("--n", type=int, default=20, help="submissions per chapter")
+    ap.add_argument("--repeat", type=int, default=2, help="runs of each contender but stock autograde")
+    ap.add_argument("--out", default=None, help="also write the markdown table here")
     ap.add_argument("--json", default=None, help="also write the figures here")
     args = ap.parse_args()
     chapters = [c for c in args.chapters.split(",") if c]
@@ -109,36 +215,47 @@ def main():
         make_course(course, chapters)
         subs = make_submissions(course, chapters, args.n)
         n = args.n * len(chapters)
-        times = {}
-        times["nbclient (raw execution)"] = bench_nbclient(subs)
-        t0 = time.perf_counter()
-        for ch in chapters:
-            run([str(BIN / "nbgrader"), "autograde", ch, "--force", "--log-level=ERROR"], cwd=course, env=env)
-        times["nbgrader autograde (stock)"] = time.perf_counter() - t0
-        for label, extra in (("autograder --jobs 1", ["--jobs", "1"]), ("autograder --jobs 2", ["--jobs", "2"]),
-                             ("autograder, Dask 2 workers", ["--cluster", "local", "--jobs", "2"])):
+        figures = {k: {"seconds": [], "load": []} for k in (RAW, STOCK, JOBS1, JOBS2, DASK2)}
+
+        def timed(label, fn, *fn_args):
+            figures[label]["load"].append(load())
             t0 = time.perf_counter()
-            run([PY, "-m", "autograder", "grade", str(subs), "--out", str(tmp / label.replace(" ", "_")),
-                 "--course-dir", str(course), "--gradebook", str(tmp / (label.replace(" ", "_") + ".db")),
-                 "--no-feedback", "--quiet", "--fresh"] + extra, cwd=course, env=env)
-            times[label] = time.perf_counter() - t0
-        raw = times["nbclient (raw execution)"]
-        one = times["autograder --jobs 1"]
-        print("chapters %s, %d submissions (half reference, half blank), %d CPUs" % (
-            ", ".join(chapters), n, os.cpu_count()))
-        print("%-30s %12s %14s" % ("", "s/submission", "vs raw"))
-        for k, v in times.items():
-            print("%-30s %12.2f %13.2fx" % (k, v / n, v / raw))
-        sp2 = one / times["autograder --jobs 2"]
-        spd = one / times["autograder, Dask 2 workers"]
-        print("speed-up over --jobs 1: --jobs 2 %.2fx, Dask 2 workers %.2fx" % (sp2, spd))
-        cores, rows = projection(one / n, max(sp2, spd))
-        print("\nprojected hours to grade (per-core rate of --jobs 1, efficiency of the best 2-worker run):")
-        print("%-14s" % "submissions" + "".join("%12s" % ("%d cores" % c) for c in cores))
-        for size, hours in rows:
-            print("%-14d" % size + "".join("%12.2f" % h for h in hours))
+            fn(*fn_args)
+            figures[label]["seconds"].append(time.perf_counter() - t0)
+            print("%-28s %7.1f s (load %s)" % (label, figures[label]["seconds"][-1], figures[label]["load"][-1]),
+                  file=sys.stderr, flush=True)
+
+        def grader(label, extra, k):
+            name = "%s_%d" % (label.replace(" ", "_").replace(",", ""), k)
+            run([PY, "-m", "autograder", "grade", str(subs), "--out", str(tmp / name), "--course-dir", str(course),
+                 "--gradebook", str(tmp / (name + ".db")), "--no-feedback", "--quiet", "--fresh"] + extra,
+                cwd=course, env=env)
+
+        def stock():
+            for ch in chapters:
+                run([str(BIN / "nbgrader"), "autograde", ch, "--force", "--log-level=ERROR"], cwd=course, env=env)
+
+        timed(STOCK, stock)
+        for k in range(args.repeat):
+            timed(RAW, bench_nbclient, subs)
+            for label, extra in GRADER_RUNS:
+                timed(label, grader, label, extra, k)
+        first = "%s_0" % JOBS1.replace(" ", "_")
+        serial = replay_serial_work(course, tmp / first, tmp / (first + ".db"))
+        results = json.loads((tmp / first / "results.json").read_text())["results"]
+        worker = sum(r.get("seconds", 0.0) for r in results)
+        fixed = max(0.0, min(figures[JOBS1]["seconds"]) - worker)
+        per_core = statistics.mean(figures[JOBS2]["seconds"]) * 2 / n
+        rows = projection(per_core, fixed, serial)
+        meta = {"when": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "chapters": chapters, "n": n}
+        text = markdown(meta, {k: v for k, v in figures.items() if v["seconds"]}, serial, rows, per_core, fixed)
+        print(text)
+        if args.out:
+            pathlib.Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+            pathlib.Path(args.out).write_text(text)
         if args.json:
-            pathlib.Path(args.json).write_text(json.dumps({"chapters": chapters, "n": n, "seconds": times,
+            pathlib.Path(args.json).write_text(json.dumps({"meta": meta, "seconds": figures, "serial": serial,
+                                                           "fixed": fixed, "per_core": per_core,
                                                            "projection": rows}, indent=1))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
