@@ -111,7 +111,7 @@ def _make_km(workdir: pathlib.Path, limits: sandbox.Limits, uid: int, binds, fil
             os.chown(run, uid, uid)
         cfg = {"uid": uid, "binds": binds, "rw_binds": [(str(run), str(run))], "files": files,
                "limits": limits.as_dict(), "argv": kernel_argv, "home": home, "mnt": str(workdir / ("mnt-" + run.name)),
-               "cwd": cwd or home, "env": sandbox.kernel_env(home, env)}
+               "cwd": cwd or home, "env": sandbox.kernel_env(home, env), "parent": os.getpid()}
         argv = [sys.executable, "-m", "autograder.launch", json.dumps(cfg), "{connection_file}"]
     else:
         argv = kernel_argv

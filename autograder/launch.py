@@ -11,6 +11,7 @@ import ctypes
 import json
 import os
 import resource
+import signal
 import sys
 
 from autograder.sandbox import BWRAP, bwrap_argv
@@ -18,6 +19,19 @@ from autograder.sandbox import BWRAP, bwrap_argv
 
 MS_BIND, MS_REC, MS_PRIVATE = 4096, 16384, 1 << 18
 CLONE_NEWNS = 0x00020000
+PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent(parent):
+    """SIGKILL this process (and bwrap, which it becomes) when the grading process dies.
+
+    bwrap's own --die-with-parent is set only once it runs: a grader killed while this
+    launcher prepares (a kernel started ahead, a worker killed mid-run) would otherwise leave
+    a kernel behind. Set after the uid change, which clears it; exec keeps it.
+    """
+    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    if parent and os.getppid() != parent:
+        os._exit(1)
 
 
 def _private_binds(cfg):
@@ -77,6 +91,7 @@ def main(argv):
         caps.append((resource.RLIMIT_NPROC, lim["nproc"]))
     for what, value in caps:
         resource.setrlimit(what, (int(value), int(value)))
+    _die_with_parent(cfg.get("parent"))
     args = bwrap_argv(cfg, fds)
     os.execv(BWRAP, args)
 

@@ -196,6 +196,23 @@ def markdown(meta, figures, serial, rows, per_core, fixed):
     return "\n".join(out) + "\n"
 
 
+def report(args, chapters, n, figures, serial, worker, final):
+    fixed = max(0.0, min(figures[JOBS1]["seconds"]) - worker)
+    per_core = statistics.mean(figures[JOBS2]["seconds"]) * 2 / n
+    rows = projection(per_core, fixed, serial)
+    meta = {"when": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "chapters": chapters, "n": n}
+    text = markdown(meta, {k: v for k, v in figures.items() if v["seconds"]}, serial, rows, per_core, fixed)
+    if final:
+        print(text)
+    if args.out:
+        pathlib.Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        pathlib.Path(args.out).write_text(text)
+    if args.json:
+        pathlib.Path(args.json).write_text(json.dumps({"meta": meta, "seconds": figures, "serial": serial,
+                                                       "fixed": fixed, "per_core": per_core,
+                                                       "projection": rows}, indent=1))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--chapters", default="01_frames,04_distortion,06_photogrammetry")
@@ -236,27 +253,18 @@ def main():
                 run([str(BIN / "nbgrader"), "autograde", ch, "--force", "--log-level=ERROR"], cwd=course, env=env)
 
         timed(STOCK, stock)
+        serial = None
         for k in range(args.repeat):
             timed(RAW, bench_nbclient, subs)
             for label, extra in GRADER_RUNS:
                 timed(label, grader, label, extra, k)
-        first = "%s_0" % JOBS1.replace(" ", "_")
-        serial = replay_serial_work(course, tmp / first, tmp / (first + ".db"))
-        results = json.loads((tmp / first / "results.json").read_text())["results"]
-        worker = sum(r.get("seconds", 0.0) for r in results)
-        fixed = max(0.0, min(figures[JOBS1]["seconds"]) - worker)
-        per_core = statistics.mean(figures[JOBS2]["seconds"]) * 2 / n
-        rows = projection(per_core, fixed, serial)
-        meta = {"when": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "chapters": chapters, "n": n}
-        text = markdown(meta, {k: v for k, v in figures.items() if v["seconds"]}, serial, rows, per_core, fixed)
-        print(text)
-        if args.out:
-            pathlib.Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-            pathlib.Path(args.out).write_text(text)
-        if args.json:
-            pathlib.Path(args.json).write_text(json.dumps({"meta": meta, "seconds": figures, "serial": serial,
-                                                           "fixed": fixed, "per_core": per_core,
-                                                           "projection": rows}, indent=1))
+            first = "%s_0" % JOBS1.replace(" ", "_")
+            if serial is None:
+                serial = replay_serial_work(course, tmp / first, tmp / (first + ".db"))
+                results = json.loads((tmp / first / "results.json").read_text())["results"]
+                worker = sum(r.get("seconds", 0.0) for r in results)
+            # the table after every round: a long run on a shared machine still leaves figures
+            report(args, chapters, n, figures, serial, worker, final=k == args.repeat - 1)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
