@@ -5,6 +5,10 @@ notebook)``; a cell that overruns is interrupted (``interrupt_mode=message``)
 and, if the kernel does not come back within a grace period, the kernel is
 killed.  Output kept per cell is capped.  A dead kernel is reported with the
 cell that killed it.
+
+Each worker keeps one :class:`Runner` (one event loop) that starts the next sandboxed
+kernel while the current submission runs: a fresh kernel still serves exactly one
+submission, and the kernel start is off the submission's path.
 """
 from __future__ import annotations
 
