@@ -218,6 +218,7 @@ def main():
     ap.add_argument("--chapters", default="01_frames,04_distortion,06_photogrammetry")
     ap.add_argument("--n", type=int, default=20, help="submissions per chapter")
     ap.add_argument("--repeat", type=int, default=2, help="runs of each contender but stock autograde")
+    ap.add_argument("--no-stock", action="store_true", help="leave stock nbgrader autograde out (a repeat)")
     ap.add_argument("--out", default=None, help="also write the markdown table here")
     ap.add_argument("--json", default=None, help="also write the figures here")
     args = ap.parse_args()
@@ -252,7 +253,8 @@ def main():
             for ch in chapters:
                 run([str(BIN / "nbgrader"), "autograde", ch, "--force", "--log-level=ERROR"], cwd=course, env=env)
 
-        timed(STOCK, stock)
+        if not args.no_stock:
+            timed(STOCK, stock)
         serial = None
         for k in range(args.repeat):
             timed(RAW, bench_nbclient, subs)
