@@ -364,7 +364,8 @@ def test_ctrl_c_stops_within_3s_and_leaves_nothing(tmp_path):
         time.sleep(2.0)                               # the kernels are in the sleeping cell
         running = tree(p.pid)
         # two kernels in the sleeping cell, and up to two more started ahead for the next submissions
-        assert 2 <= len(kernels(running)) <= 4 and sum(comm(x) == "bwrap" for x in running) >= 2, [comm(x) for x in running]
+        assert 2 <= len(kernels(running)) <= 4 and sum(comm(x) == "bwrap" for x in running) >= 2, \
+            [comm(x) for x in running]
         t = time.monotonic()
         os.killpg(p.pid, signal.SIGINT)               # what a terminal's Ctrl-C does
         out, err = p.communicate(timeout=30)
