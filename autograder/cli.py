@@ -6,7 +6,7 @@ A grading run is three stages, each with one job:
   set-up (chapters, references, sandbox, gradebook), and the submissions: a :class:`Plan` of the
   tasks to grade now, the results reused from the previous run and the submissions refused;
 * :func:`run`: the tasks graded in worker processes (or on Dask), ``done(result)`` for each;
-  here :func:`record` (gradebook and ``state.json``);
+  here :func:`record` (gradebook and the resume state, :mod:`autograder.state`);
 * :func:`finish`: feedback, report, LMS grade files, the closing summary and the exit status.
 """
 from __future__ import annotations
@@ -27,7 +27,6 @@ import json
 import multiprocessing as mp
 import os
 import pathlib
-import secrets
 import shutil
 import signal
 import subprocess
@@ -35,8 +34,7 @@ import time
 
 from . import config, gradebook, intake, job, lms, reference, report, sandbox, verdict
 from .records import Event, EventKind, Status, Task, add_event
-
-STATE_VERSION = 1
+from .state import RunState
 
 
 class SetupError(Exception):
@@ -49,22 +47,6 @@ def _chapter_fingerprint(sdir: pathlib.Path, ch: str) -> str:
         p = sdir / ch / name
         h.update(p.read_bytes() if p.exists() else b"")
     return h.hexdigest()[:20]
-
-
-def _load_state(path: pathlib.Path):
-    try:
-        st = json.loads(path.read_text())
-        if st.get("version") == STATE_VERSION:
-            return st
-    except (OSError, ValueError):
-        pass
-    return None
-
-
-def _save_state(path: pathlib.Path, state):
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(state, default=str))
-    os.replace(tmp, path)
 
 
 def _init_worker(q):
@@ -300,7 +282,7 @@ class Plan:
     unsafe: bool                 # grading without a sandbox (--unsafe-no-sandbox)
     sandbox_reason: str
     roster: dict | None
-    state: dict                  # state.json: the seed and every result recorded so far
+    state: RunState              # state.json (+ journal): the seed and every result recorded so far
     layout: str = ""
     items: dict = dataclasses.field(default_factory=dict)     # "student/chapter" -> accepted intake.Item
     refused: list = dataclasses.field(default_factory=list)   # intake.Items not graded, with the reason
@@ -314,10 +296,6 @@ class Plan:
     releases: dict = dataclasses.field(default_factory=dict)  # chapter -> earlier committed releases
     due_dates: dict = dataclasses.field(default_factory=dict)  # chapter -> naive UTC datetime
     started: float = 0.0         # time.monotonic() when the run began
-
-    @property
-    def state_path(self) -> pathlib.Path:
-        return self.out / "state.json"
 
     def source_notebook(self, chapter) -> pathlib.Path:
         return self.course.solutions / chapter / ("%s.ipynb" % chapter)
@@ -337,7 +315,7 @@ def plan(args) -> Plan:
     db_url, backup = open_gradebook(course, args.gradebook)
     p = Plan(args=args, course=course, settings=settings, out=out, chapters=chapters, db_url=db_url,
              backup=backup, unsafe=unsafe, sandbox_reason=why, roster=roster,
-             state=resume_state(out / "state.json", args.fresh, args.seed), started=started)
+             state=RunState.resume(out, args.fresh, args.seed), started=started)
     collect_submissions(p, args.submissions)
     p.due_dates = {ch: datetime_utc(when) for ch, when in settings.due_dates.items()}
     register_chapters(p)
@@ -438,16 +416,6 @@ def open_gradebook(course, flag) -> tuple[str, str | None]:
         raise SetupError(str(exc)) from None
 
 
-def resume_state(path: pathlib.Path, fresh: bool, seed) -> dict:
-    """The previous run's state (same seed), else a new one; written at once."""
-    state = None if fresh else _load_state(path)
-    seed = seed or (state or {}).get("seed") or secrets.token_hex(16)
-    if state is None or state.get("seed") != seed:
-        state = {"version": STATE_VERSION, "seed": seed, "results": {}}
-    _save_state(path, state)
-    return state
-
-
 def collect_submissions(p: Plan, submissions):
     """The intake: the plan's accepted items (by "student/chapter"), refused ones and the layout."""
     src = pathlib.Path(submissions)
@@ -502,7 +470,7 @@ def kernel_setup(course, settings, extra_data_dirs, out, unsafe, problems) -> tu
 
 def reusable(p: Plan, key, it, sha):
     """The previous run's result of this submission when nothing it depends on changed, else None."""
-    prev = p.state["results"].get(key)
+    prev = p.state.results.get(key)
     if not prev or prev.get("sha256") != sha or prev.get("fingerprint") != p.fingerprints[it.chapter]:
         return None
     autograded = p.course.autograded / it.student / it.chapter / ("%s.ipynb" % it.chapter)
@@ -513,7 +481,7 @@ def task_spec(p: Plan, it, sha) -> Task:
     """What :func:`job.grade_one` needs to grade one submission (plain data: it may cross to a Dask worker)."""
     s = p.settings
     return Task(student=it.student, chapter=it.chapter, notebook=str(it.path), sha256=sha,
-                seed="%s:%s" % (p.state["seed"], sha), solutions_dir=str(p.course.solutions),
+                seed="%s:%s" % (p.state.seed, sha), solutions_dir=str(p.course.solutions),
                 release_dir=str(p.course.release), limits=s.limits().as_dict(), binds=p.binds,
                 kernel_env=p.kernel_env, autograded_dir=str(p.course.autograded), sandboxed=not p.unsafe,
                 dependency_credit=s.dependency_credit, proxies=s.proxies, proxy_cap=s.proxy_cap)
@@ -599,8 +567,7 @@ def record(p: Plan, res):
     res["late_seconds"], res["late_penalty"] = _record_in_gradebook(p, res, it.timestamp)
     res["late"] = _late_text(res, p.due_dates.get(res["chapter"]))
     p.results[key] = res
-    p.state["results"][key] = res
-    _save_state(p.state_path, p.state)
+    p.state.add(key, res)
 
 
 def _record_in_gradebook(p: Plan, res, ts) -> tuple[float, float]:
@@ -620,6 +587,7 @@ def _record_in_gradebook(p: Plan, res, ts) -> tuple[float, float]:
 # ------------------------------------------------------------ stage 3: finish
 def finish(p: Plan) -> int:
     """Feedback, the report, the LMS grade files; the closing summary; the exit status."""
+    p.state.compact()
     if not p.args.no_feedback:
         log = []
         refresh_feedback(p.course, p.db_url, p.chapters, p.results.values(), p.out, log, force=False)
@@ -691,7 +659,8 @@ def grade(args) -> int:
         run(p.tasks, functools.partial(record, p), jobs=p.settings.jobs, scheduler=args.scheduler,
             cluster=args.cluster, quiet=args.quiet)
     except KeyboardInterrupt:
-        print("\nautograder: interrupted; %d results kept in %s, re-run to resume" % (len(p.results), p.state_path),
+        p.state.compact()
+        print("\nautograder: interrupted; %d results kept in %s, re-run to resume" % (len(p.results), p.state.path),
               file=sys.stderr)
         return 130
     return finish(p)

@@ -70,6 +70,11 @@ class CappedClient(NotebookClient):
         self._sizes = {}
         self._cut = set()
 
+    @property
+    def capped_cells(self) -> list[int]:
+        """Indices of the cells whose output went over the cap (the rest of it was dropped)."""
+        return sorted(self._cut)
+
     def reset_output_cap(self, cell_index: int):
         """Start counting cell ``cell_index``'s output afresh (an index reused by another cell)."""
         self._sizes.pop(cell_index, None)
@@ -362,6 +367,9 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
             if any(s == CellStatus.NOT_RUN for s in run.cell_status.values()) and not dead:
                 run.events.append(Event(EventKind.CELLS_NOT_RUN, "cells not run: notebook time limit of %.0f s reached"
                                         % limits.notebook_timeout))
+            for index in client.capped_cells:
+                run.events.append(Event(EventKind.OUTPUT_CAPPED, "cell %d printed more than %d bytes: the rest of "
+                                        "its output was dropped" % (index, limits.output_bytes), index))
             phase("notebook")
             # trusted-check harness: same kernel, after the notebook; its one result line
             # may be as long as the wire format allows

@@ -35,6 +35,7 @@ class EventKind(StrEnum):
     CELL_TIMEOUT = "cell-timeout"
     NOTEBOOK_TIME_LIMIT = "notebook-time-limit"
     CELLS_NOT_RUN = "cells-not-run"          # the notebook's time ran out before these cells
+    OUTPUT_CAPPED = "output-capped"          # a cell printed more than the output cap: the rest was dropped
     KERNEL_DIED = "kernel-died"              # in a cell of the notebook
     CHECK_KILLED_KERNEL = "check-killed-kernel"
     CHECKS_RERUN = "checks-rerun"            # the checks after such a death ran in a fresh kernel

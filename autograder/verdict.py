@@ -23,7 +23,7 @@ import pathlib
 import subprocess
 
 from .notebook import nb_meta, strip_magics
-from .records import LOCKED_ANOMALIES, Anomaly
+from .records import LOCKED_ANOMALIES, Anomaly, EventKind
 
 # modules whose attributes a notebook has no business replacing
 _PATCHED_MODULES = {"numpy", "np", "numpy.testing", "npt", "builtins", "__builtins__", "math", "cmath",
@@ -183,19 +183,27 @@ _CAP_SIGNS = (
     ("memory cap", ("MemoryError", "Unable to allocate", "std::bad_alloc", "Cannot allocate memory")),
     ("file-size cap", ("File too large", "[Errno 27]")),
     ("process cap", ("Resource temporarily unavailable", "[Errno 11]", "can't start new thread")),
-    ("output cap", ("output of this cell exceeded",)),
     ("disk cap (HOME)", ("No space left on device", "[Errno 28]")),
     ("CPU-time cap", ("CPU time limit", "SIGXCPU")),
 )
 
 
-def caps_hit(autograded_path) -> tuple[list, list]:
-    """(short flags, 'cell N: ...' details) of the resource caps a graded notebook ran into."""
+def caps_hit(autograded_path, res=None) -> tuple[list, list]:
+    """(short flags, 'cell N: ...' details) of the resource caps a graded notebook ran into.
+
+    The kernel's own errors (MemoryError, EFBIG...) are read from the cells' outputs; the output
+    cap, which the grader applies itself, from the run's typed events in ``res``.
+    """
+    flags, detail = [], []
+    for event in (res or {}).get("run_events", []):
+        if event.get("kind") == EventKind.OUTPUT_CAPPED and event.get("cell") is not None:
+            if "output cap" not in flags:
+                flags.append("output cap")
+            detail.append("cell %d hit the output cap" % (event["cell"] + 1))
     try:
         nb = json.loads(pathlib.Path(autograded_path).read_text(encoding="utf-8"))
     except (OSError, ValueError, TypeError):
-        return [], []
-    flags, detail = [], []
+        return flags, detail
     for i, cell in enumerate(nb.get("cells", []), start=1):
         for o in cell.get("outputs", []) or []:
             text = " ".join([str(o.get("ename", "")), str(o.get("evalue", "")),
@@ -253,7 +261,7 @@ def classify(res: dict, sub_path, src_path, releases=()) -> dict:
             evidence.append("cell %d patches the test machinery: %s" % (i, hit))
     res["tampering"] = evidence
     if res.get("autograded"):
-        res["caps"], res["caps_detail"] = caps_hit(res["autograded"])
+        res["caps"], res["caps_detail"] = caps_hit(res["autograded"], res)
     res["syntax_errors"] = syntax_errors(sub)
     if res["syntax_errors"]:
         first = res["syntax_errors"][0]

@@ -19,6 +19,7 @@ import nbformat
 import pytest
 
 from autograder import sandbox
+from autograder.state import RunState
 
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE / "corpus"))
@@ -107,10 +108,10 @@ def test_dask_grading_survives_a_dead_worker(tmp_path, cluster):
     out = tmp_path / "dask"
     run = _grade(subs, out, course, ["--scheduler", addr])
     # kill worker w1 (no nanny: the process is the worker) once grading is under way
-    state = out / "state.json"
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline:
-        if state.is_file() and json.loads(state.read_text() or "{}").get("results"):
+        state = RunState.read(out)     # the results recorded so far (snapshot and journal)
+        if state is not None and state.results:
             break
         time.sleep(0.1)
     os.killpg(procs[1].pid, signal.SIGKILL)
