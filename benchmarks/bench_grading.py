@@ -12,7 +12,7 @@ the blank release, a third half-solved, of each chapter), in a throw-away nbgrad
 
 Each contender but stock autograde runs ``--repeat`` times (the machine may be shared: the load
 average is printed with every figure).  Then the main process's serial work per result
-(recording into the gradebook, rewriting state.json) is replayed on the results of the
+(recording into the gradebook, appending to the resume state's journal) is replayed on the results of the
 ``--jobs 1`` run, and the projection for 1,000 and 10,000 submissions is printed, as markdown
 (``--out`` also saves it).
 
@@ -117,7 +117,7 @@ def load():
 
 
 def replay_serial_work(course, results_dir, db_path):
-    """Seconds per result of the main process's own work: gradebook record + state.json rewrite.
+    """Seconds per result of the main process's own work: gradebook record + the state's journal line.
 
     Replayed on the results of a finished run, into a copy of its gradebook (the records are
     updates then, as in a re-run; a first record also creates the submission's rows).
@@ -133,17 +133,19 @@ def replay_serial_work(course, results_dir, db_path):
     for r in results:
         gradebook.record(url, r)
     t_record = (time.perf_counter() - t0) / len(results)
-    tmp = results_dir / "state.replay"
+    from autograder.state import RunState
+    folder = results_dir / "state.replay"
+    folder.mkdir()
+    state = RunState.resume(folder, seed="replay")
     state_at = {}
     for size in SIZES:
-        # state.json is rewritten whole after each result: on average with half the class in it
-        big = {"version": 1, "seed": "x", "results": {
-            "s%05d/%s" % (i, r["chapter"]): r for i, r in zip(range(size // 2), _cycle(results, size // 2))}}
+        # one journal line per result (autograder/state.py): the cost must not grow with the class
         t0 = time.perf_counter()
-        for _ in range(3):
-            tmp.write_text(json.dumps(big, default=str))
-        state_at[size] = (time.perf_counter() - t0) / 3
-    tmp.unlink()
+        for i, r in zip(range(size), _cycle(results, size)):
+            state.add("s%05d/%s" % (i, r["chapter"]), r)
+        state_at[size] = (time.perf_counter() - t0) / size
+    state.close()
+    shutil.rmtree(folder)
     return {"record": t_record, "state_at": state_at, "results": len(results)}
 
 
@@ -155,7 +157,7 @@ def _cycle(items, n):
 def projection(per_core, fixed, serial):
     """Hours to grade N submissions on C cores (Amdahl, conservative).
 
-    T = fixed + N * (record + a state.json rewrite with N/2 results) + N * per_core / C:
+    T = fixed + N * (record + a journal line of the resume state) + N * per_core / C:
     per_core is the measured seconds per submission and core with every core busy (the
     --jobs 2 run on 2 cores); the main process's per-result work is counted as serial,
     not overlapped with the workers (in a run it mostly is).
@@ -183,14 +185,14 @@ def markdown(meta, figures, serial, rows, per_core, fixed):
         speed = "%.2f" % (one / mean) if label in (JOBS2, DASK2) else ""
         out.append("| %s | %s | %.2f | %.2fx | %s |" % (label, each, mean / n, mean / raw, speed))
     out += ["", "Main process, per result (replayed on the graded results of the --jobs 1 run): gradebook "
-            "record %.3f s; state.json rewrite %s (it is rewritten whole after each result). Fixed cost of "
+            "record %.3f s; resume-state journal line %s. Fixed cost of "
             "a run (start-up, gradebook registration, report; --jobs 1 time less the workers' seconds): "
-            "%.1f s." % (serial["record"], ", ".join("%.3f s with %d results" % (v, k // 2)
+            "%.1f s." % (serial["record"], ", ".join("%.4f s over %d results" % (v, k)
                                                      for k, v in serial["state_at"].items()), fixed), "",
             "## Projection: hours to grade", "",
             "Assumes: %.2f s per submission and core with every core busy (measured: --jobs 2 on this "
             "%d-core machine), the main process's per-result work serial (Amdahl: gradebook record plus "
-            "a state.json rewrite that grows with the class), the fixed cost once; no shared-file-system "
+            "a line appended to the resume state's journal), the fixed cost once; no shared-file-system "
             "or scheduler limits. A planning figure." % (per_core, os.cpu_count()), "",
             "| submissions | serial s/result | " + " | ".join("%d cores" % c for c in CORES) + " |",
             "|---|---|" + "---|" * len(CORES)]
