@@ -272,20 +272,17 @@ async def _start_sandboxed(scratch, limits, uid, binds, env, home="/home/student
 
 async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandboxed, run: Run,
                    skip=(), cwd=None, env=None, followup=None, stdin=None, runner=None):
-    """``followup(key, stdout_text)`` may return (key, cell) to run next (a check run again
+    """Run the notebook, then the harness cells, in one sandboxed kernel; fills ``run``.
+
+    ``followup(key, stdout_text)`` may return (key, cell) to run next (a check run again
     with dependency proxies); ``stdin(key, prompt)`` answers the kernel's input requests
     during the harness cells (the proxies' questions), returning the reply text.
     With a ``runner`` the sandboxed kernel is the one it started ahead (see :class:`Runner`)."""
     t0 = time.monotonic()
     kernel = None
     if sandboxed and runner is not None:
-        key = json.dumps([uid, binds, limits.as_dict(), env], sort_keys=True, default=str)
-        scratch = str(pathlib.Path(workdir).parent)
-
-        def start(offset):
-            return _start_sandboxed(scratch, limits, uid + offset, binds, env)
         try:
-            kernel = await runner.kernel(key, start)
+            kernel = await _kernel_started_ahead(runner, workdir, limits, uid, binds, env)
         except Exception as exc:  # noqa: BLE001 - reported as the kernel failing, as below
             _kernel_failed(run, harness_cells, exc)
             run.seconds = time.monotonic() - t0
@@ -293,149 +290,180 @@ async def _execute(nb, harness_cells, workdir, limits, uid, binds, files, sandbo
         km = kernel.km
     else:
         km, _run_dir = _make_km(workdir, limits, uid, binds, files, sandboxed, cwd=cwd, env=env)
-    client = CappedClient(nb, km=km, timeout=int(limits.cell_timeout), allow_errors=True,
-                          interrupt_on_timeout=True, startup_timeout=int(limits.kernel_start_timeout),
-                          record_timing=False, iopub_timeout=4,
-                          resources={"metadata": {"path": str(workdir)}})
-    client.output_cap = limits.output_bytes
-    client.shutdown_kernel = "immediate"
-    deadline = time.monotonic() + limits.notebook_timeout
-    dead = False
-
-    async def run_cell(cell, index, timeout):
-        nonlocal dead
-        client.timeout = max(1, int(timeout))
-        try:
-            await asyncio.wait_for(client.async_execute_cell(cell, index), timeout + GRACE)
-        except asyncio.TimeoutError:
-            run.events.append(Event(EventKind.CELL_KILLED, "cell %d did not stop after %.0f s and an interrupt: "
-                                    "kernel killed" % (index, timeout), index))
-            dead = True
-            return CellStatus.TIMEOUT
-        except (DeadKernelError, RuntimeError):
-            dead = True
-            return CellStatus.DIED
-        except CellTimeoutError:
-            return CellStatus.TIMEOUT
-        if not await km.is_alive():
-            dead = True
-            return CellStatus.DIED
-        if time.monotonic() - started > timeout - 0.05 and any(
-                o.get("output_type") == "error" and o.get("ename") in ("KeyboardInterrupt",)
-                for o in cell.get("outputs", [])):
-            return CellStatus.TIMEOUT
-        if any(o.get("output_type") == "error" for o in cell.get("outputs", [])):
-            return CellStatus.ERROR
-        return CellStatus.OK
-
-    mark = [t0]
-
-    def phase(name):
-        now = time.monotonic()
-        run.phase_seconds[name] = run.phase_seconds.get(name, 0.0) + now - mark[0]
-        mark[0] = now
-
+    session = _Session(nb, km, workdir, limits, run, t0)
     try:
-        async with client.async_setup_kernel(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL):
+        async with session.client.async_setup_kernel(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL):
             if kernel is not None:
-                await kernel.enter(client.kc, files, cwd or kernel.home, limits.kernel_start_timeout)
-            phase("kernel_start")
-            for index, cell in enumerate(nb.cells):
-                if cell.cell_type != "code":
-                    continue
-                if index in skip:
-                    run.cell_status[index] = CellStatus.SKIPPED
-                    continue
-                left = deadline - time.monotonic()
-                if dead or left <= 0:
-                    run.cell_status[index] = CellStatus.NOT_RUN
-                    continue
-                timeout = min(limits.cell_timeout, left)
-                started = time.monotonic()
-                st = await run_cell(cell, index, timeout)
-                run.cell_status[index] = st
-                if st == CellStatus.TIMEOUT:
-                    run.events.append(
-                        Event(EventKind.CELL_TIMEOUT, "cell %d timed out after %.0f s" % (index, timeout), index)
-                        if timeout >= limits.cell_timeout else
-                        Event(EventKind.NOTEBOOK_TIME_LIMIT, "notebook time limit (%.0f s) reached in cell %d" % (
-                            limits.notebook_timeout, index), index))
-                if st == CellStatus.DIED:
-                    run.kernel_died_at = index
-                    run.events.append(Event(EventKind.KERNEL_DIED, "the kernel died while running cell %d" % index,
-                                            index))
-            if any(s == CellStatus.NOT_RUN for s in run.cell_status.values()) and not dead:
-                run.events.append(Event(EventKind.CELLS_NOT_RUN, "cells not run: notebook time limit of %.0f s reached"
-                                        % limits.notebook_timeout))
-            for index in client.capped_cells:
-                run.events.append(Event(EventKind.OUTPUT_CAPPED, "cell %d printed more than %d bytes: the rest of "
-                                        "its output was dropped" % (index, limits.output_bytes), index))
-            phase("notebook")
-            # trusted-check harness: same kernel, after the notebook; its one result line
-            # may be as long as the wire format allows
-            client.output_cap = max(limits.output_bytes, wire.MAX_TEXT + 4096)
-            pending = list(harness_cells)
-            if stdin is not None:
-                client.kc.allow_stdin = True
-            while pending:
-                gid, cell = pending.pop(0)
-                if dead:
-                    run.harness[gid] = None
-                    run.harness_error[gid] = CheckError(CheckErrorKind.KERNEL_DEAD_BEFORE,
-                                                        "the kernel was dead before the check could run")
-                    continue
-                started = time.monotonic()
-                nb.cells.append(cell)
-                client.reset_output_cap(len(nb.cells) - 1)
-                pump = asyncio.ensure_future(_pump_stdin(client.kc, gid, stdin)) if stdin is not None else None
-                try:
-                    st = await run_cell(cell, len(nb.cells) - 1, limits.check_timeout)
-                finally:
-                    nb.cells.pop()
-                    if pump is not None:
-                        pump.cancel()
-                        try:
-                            await pump
-                        except (asyncio.CancelledError, Exception):
-                            pass
-                text = "".join(o.get("text", "") for o in cell.outputs
-                               if o.get("output_type") == "stream" and o.get("name") == "stdout")
-                run.harness[gid] = text
-                run.check_seconds[gid] = time.monotonic() - started
-                if st == CellStatus.TIMEOUT:
-                    run.harness_error[gid] = CheckError(CheckErrorKind.TIMEOUT, "the function did not return within "
-                                                        "%.0f s" % limits.check_timeout)
-                elif st == CellStatus.DIED:
-                    run.harness_error[gid] = CheckError(CheckErrorKind.KERNEL_DIED,
-                                                        "the kernel died while the function was being checked")
-                    run.events.append(Event(EventKind.CHECK_KILLED_KERNEL, "the kernel died during the trusted check %s"
-                                            % gid))
-                if not os.environ.get("AUTOGRADER_DEBUG"):
-                    cell.outputs = []
-                else:
-                    print(cell.outputs)
-                if followup is not None and not dead and st == CellStatus.OK:
-                    more = followup(gid, text)
-                    if more is not None:
-                        pending.insert(0, more)
-            phase("checks")
+                await kernel.enter(session.client.kc, files, cwd or kernel.home, limits.kernel_start_timeout)
+            session.phase("kernel_start")
+            await session.run_notebook(skip)
+            session.phase("notebook")
+            await session.run_checks(harness_cells, followup, stdin)
+            session.phase("checks")
     except Exception as exc:  # kernel failed to start etc.
         _kernel_failed(run, harness_cells, exc)
     finally:
-        if client.kc is not None:
-            client.kc.stop_channels()
+        await session.close(kernel, runner)
+        session.phase("shutdown")
+    run.seconds = time.monotonic() - t0
+    return run
+
+
+async def _kernel_started_ahead(runner, workdir, limits, uid, binds, env):
+    """The runner's kernel for these settings (started while the previous submission ran)."""
+    key = json.dumps([uid, binds, limits.as_dict(), env], sort_keys=True, default=str)
+    scratch = str(pathlib.Path(workdir).parent)
+
+    def start(offset):
+        return _start_sandboxed(scratch, limits, uid + offset, binds, env)
+    return await runner.kernel(key, start)
+
+
+class _Session:
+    """One kernel's run of one submission: the notebook's cells, then the trusted checks."""
+
+    def __init__(self, nb, km, workdir, limits, run: Run, t0: float):
+        self.nb, self.km, self.limits, self.run = nb, km, limits, run
+        self.client = CappedClient(nb, km=km, timeout=int(limits.cell_timeout), allow_errors=True,
+                                   interrupt_on_timeout=True, startup_timeout=int(limits.kernel_start_timeout),
+                                   record_timing=False, iopub_timeout=4,
+                                   resources={"metadata": {"path": str(workdir)}})
+        self.client.output_cap = limits.output_bytes
+        self.client.shutdown_kernel = "immediate"
+        self.deadline = time.monotonic() + limits.notebook_timeout
+        self.dead = False          # the kernel died or was killed: nothing more runs in it
+        self._mark = t0
+
+    def phase(self, name):
+        """Add the time since the previous phase ended to ``run.phase_seconds[name]``."""
+        now = time.monotonic()
+        self.run.phase_seconds[name] = self.run.phase_seconds.get(name, 0.0) + now - self._mark
+        self._mark = now
+
+    async def run_cell(self, cell, index, timeout) -> CellStatus:
+        started = time.monotonic()
+        self.client.timeout = max(1, int(timeout))
+        try:
+            await asyncio.wait_for(self.client.async_execute_cell(cell, index), timeout + GRACE)
+        except asyncio.TimeoutError:
+            self.run.events.append(Event(EventKind.CELL_KILLED, "cell %d did not stop after %.0f s and an "
+                                         "interrupt: kernel killed" % (index, timeout), index))
+            self.dead = True
+            return CellStatus.TIMEOUT
+        except (DeadKernelError, RuntimeError):
+            self.dead = True
+            return CellStatus.DIED
+        except CellTimeoutError:
+            return CellStatus.TIMEOUT
+        if not await self.km.is_alive():
+            self.dead = True
+            return CellStatus.DIED
+        errors = [o for o in cell.get("outputs", []) if o.get("output_type") == "error"]
+        # an interrupt at the deadline reaches the cell as KeyboardInterrupt: a timeout, not an error
+        if time.monotonic() - started > timeout - 0.05 and any(o.get("ename") == "KeyboardInterrupt" for o in errors):
+            return CellStatus.TIMEOUT
+        return CellStatus.ERROR if errors else CellStatus.OK
+
+    async def run_notebook(self, skip=()):
+        """Every code cell in order, each within min(cell limit, the notebook's time left)."""
+        run, limits = self.run, self.limits
+        for index, cell in enumerate(self.nb.cells):
+            if cell.cell_type != "code":
+                continue
+            if index in skip:
+                run.cell_status[index] = CellStatus.SKIPPED
+                continue
+            left = self.deadline - time.monotonic()
+            if self.dead or left <= 0:
+                run.cell_status[index] = CellStatus.NOT_RUN
+                continue
+            timeout = min(limits.cell_timeout, left)
+            st = run.cell_status[index] = await self.run_cell(cell, index, timeout)
+            if st == CellStatus.TIMEOUT:
+                run.events.append(
+                    Event(EventKind.CELL_TIMEOUT, "cell %d timed out after %.0f s" % (index, timeout), index)
+                    if timeout >= limits.cell_timeout else
+                    Event(EventKind.NOTEBOOK_TIME_LIMIT, "notebook time limit (%.0f s) reached in cell %d" % (
+                        limits.notebook_timeout, index), index))
+            if st == CellStatus.DIED:
+                run.kernel_died_at = index
+                run.events.append(Event(EventKind.KERNEL_DIED, "the kernel died while running cell %d" % index,
+                                        index))
+        if any(s == CellStatus.NOT_RUN for s in run.cell_status.values()) and not self.dead:
+            run.events.append(Event(EventKind.CELLS_NOT_RUN, "cells not run: notebook time limit of %.0f s reached"
+                                    % limits.notebook_timeout))
+        for index in self.client.capped_cells:
+            run.events.append(Event(EventKind.OUTPUT_CAPPED, "cell %d printed more than %d bytes: the rest of "
+                                    "its output was dropped" % (index, limits.output_bytes), index))
+
+    async def run_checks(self, harness_cells, followup=None, stdin=None):
+        """The harness cells in the same kernel, after the notebook; a followup may queue another."""
+        # a check's one result line may be as long as the wire format allows
+        self.client.output_cap = max(self.limits.output_bytes, wire.MAX_TEXT + 4096)
+        if stdin is not None:
+            self.client.kc.allow_stdin = True
+        pending = list(harness_cells)
+        while pending:
+            gid, cell = pending.pop(0)
+            if self.dead:
+                self.run.harness[gid] = None
+                self.run.harness_error[gid] = CheckError(CheckErrorKind.KERNEL_DEAD_BEFORE,
+                                                         "the kernel was dead before the check could run")
+                continue
+            st, text = await self._run_check(gid, cell, stdin)
+            if followup is not None and not self.dead and st == CellStatus.OK:
+                more = followup(gid, text)
+                if more is not None:
+                    pending.insert(0, more)
+
+    async def _run_check(self, gid, cell, stdin):
+        """One harness cell, appended to the notebook while it runs: (status, its stdout)."""
+        run, nb = self.run, self.nb
+        started = time.monotonic()
+        nb.cells.append(cell)
+        self.client.reset_output_cap(len(nb.cells) - 1)
+        pump = asyncio.ensure_future(_pump_stdin(self.client.kc, gid, stdin)) if stdin is not None else None
+        try:
+            st = await self.run_cell(cell, len(nb.cells) - 1, self.limits.check_timeout)
+        finally:
+            nb.cells.pop()
+            if pump is not None:
+                pump.cancel()
+                try:
+                    await pump
+                except (asyncio.CancelledError, Exception):
+                    pass
+        text = "".join(o.get("text", "") for o in cell.outputs
+                       if o.get("output_type") == "stream" and o.get("name") == "stdout")
+        run.harness[gid] = text
+        run.check_seconds[gid] = time.monotonic() - started
+        if st == CellStatus.TIMEOUT:
+            run.harness_error[gid] = CheckError(CheckErrorKind.TIMEOUT, "the function did not return within "
+                                                "%.0f s" % self.limits.check_timeout)
+        elif st == CellStatus.DIED:
+            run.harness_error[gid] = CheckError(CheckErrorKind.KERNEL_DIED,
+                                                "the kernel died while the function was being checked")
+            run.events.append(Event(EventKind.CHECK_KILLED_KERNEL, "the kernel died during the trusted check %s"
+                                    % gid))
+        if os.environ.get("AUTOGRADER_DEBUG"):
+            print(cell.outputs)
+        else:
+            cell.outputs = []
+        return st, text
+
+    async def close(self, kernel=None, runner=None):
+        """Stop the channels and the kernel (a kernel started ahead goes back to its runner)."""
+        if self.client.kc is not None:
+            self.client.kc.stop_channels()
         if kernel is not None:
             await kernel.close()
             await runner.settle()
-        else:
-            try:
-                if await km.is_alive():
-                    await km.shutdown_kernel(now=True)
-            except Exception:
-                pass
-        phase("shutdown")
-    run.seconds = time.monotonic() - t0
-    return run
+            return
+        try:
+            if await self.km.is_alive():
+                await self.km.shutdown_kernel(now=True)
+        except Exception:  # noqa: BLE001 - a kernel that is gone already
+            pass
 
 
 def _kernel_failed(run: Run, harness_cells, exc):
