@@ -118,9 +118,11 @@ def _make_km(workdir: pathlib.Path, limits: sandbox.Limits, uid: int, binds, fil
     if sandboxed:
         if os.geteuid() == 0:
             os.chown(run, uid, uid)
+        kenv = sandbox.kernel_env(home, env)
+        files = list(files) + sandbox.font_list_files(uid, binds, kenv, limits.as_dict())
         cfg = {"uid": uid, "binds": binds, "rw_binds": [(str(run), str(run))], "files": files,
                "limits": limits.as_dict(), "argv": kernel_argv, "home": home, "mnt": str(workdir / ("mnt-" + run.name)),
-               "cwd": cwd or home, "env": sandbox.kernel_env(home, env), "parent": os.getpid()}
+               "cwd": cwd or home, "env": kenv, "parent": os.getpid()}
         argv = [sys.executable, "-m", "autograder.launch", json.dumps(cfg), "{connection_file}"]
     else:
         argv = kernel_argv
@@ -156,6 +158,15 @@ class Kernel:
 
     def __init__(self, km, folder: pathlib.Path, run: pathlib.Path, home: str):
         self.km, self.folder, self.run, self.home = km, folder, run, home
+
+    def kill(self):
+        """SIGKILL the sandbox at once (its pid namespace ends with bwrap); :meth:`close` reaps it."""
+        proc = getattr(self.km.provisioner, "process", None) if self.km.provisioner is not None else None
+        if proc is not None and proc.poll() is None:
+            try:
+                proc.kill()
+            except OSError:
+                pass
 
     async def close(self):
         try:
@@ -196,12 +207,14 @@ class Runner:
         self.ahead = ahead
         self._next = None          # (settings key, task -> Kernel)
         self._turn = 0
+        self._closing = []         # kernels killed, being reaped while the next submission runs
 
     def run(self, coro):
         return self.loop.run_until_complete(coro)
 
     async def kernel(self, key, start) -> Kernel:
         """The kernel started ahead for ``key``, or a new one; then starts the next one."""
+        self._closing = [t for t in self._closing if not t.done()]
         pending, self._next = self._next, None
         kernel = None
         if pending is not None:
@@ -219,6 +232,12 @@ class Runner:
         self._turn += 1
         return AHEAD_UID_OFFSET * (self._turn % 2)
 
+    def close_later(self, kernel: Kernel):
+        """Kill ``kernel`` now; wait for it to end and remove its folder during the next run
+        (the kernel manager polls a dying process every tenth of a second: no one need wait)."""
+        kernel.kill()
+        self._closing.append(self.loop.create_task(kernel.close()))
+
     async def settle(self):
         """Let the kernel being started ahead finish launching (nothing left mid-way between runs)."""
         if self._next is not None:
@@ -232,6 +251,9 @@ class Runner:
             kernel = self.run(_settled(pending[1]))
             if kernel is not None:
                 self.run(kernel.close())
+        closing, self._closing = self._closing, []
+        if closing:
+            self.run(asyncio.wait(closing))
         self.loop.close()
 
 
@@ -452,11 +474,11 @@ class _Session:
         return st, text
 
     async def close(self, kernel=None, runner=None):
-        """Stop the channels and the kernel (a kernel started ahead goes back to its runner)."""
+        """Stop the channels and the kernel (a runner's kernel is killed now and reaped later)."""
         if self.client.kc is not None:
             self.client.kc.stop_channels()
         if kernel is not None:
-            await kernel.close()
+            runner.close_later(kernel)
             await runner.settle()
             return
         try:

@@ -176,3 +176,62 @@ def kernel_env(home: str, extra=None) -> dict:
             env[k] = os.environ[k]
     env.update(extra or {})
     return env
+
+
+# ------------------------------------------------------------------ matplotlib's font list
+# Every sandboxed kernel has a fresh HOME, so matplotlib would build its font list (a scan of
+# every font file) again at each notebook's first plot import: about a quarter of a second of
+# each submission. It is built once per process instead, by trusted code in a sandbox with the
+# kernels' binds and environment (so the font paths in it are the ones a kernel sees), and a
+# copy goes into each kernel's MPLCONFIGDIR (``files`` of the launcher: a writable copy, which
+# matplotlib may rebuild as it pleases). No matplotlib in the environment: no file, no harm.
+_FONT_LIST_CODE = r'''
+import json, os, sys
+import matplotlib
+import matplotlib.font_manager  # noqa: F401 - builds the list, as a notebook's first plot import would
+d = matplotlib.get_cachedir()
+names = sorted(n for n in os.listdir(d) if n.startswith("fontlist-v") and n.endswith(".json"))
+if names:
+    with open(os.path.join(d, names[-1]), encoding="utf-8") as f:
+        sys.stdout.write(json.dumps({"name": names[-1], "text": f.read()}))
+'''
+_FONT_LISTS: dict = {}
+
+
+def font_list_files(uid: int, binds, env: dict, limits: dict) -> list:
+    """[(host file, path in the sandbox)]: matplotlib's font list for a kernel with these binds and
+    environment, built on the first call of this process for them; [] when it cannot be built."""
+    dest_dir = env.get("MPLCONFIGDIR")
+    if not dest_dir:
+        return []
+    key = (os.getpid(), json.dumps([binds, env], sort_keys=True, default=str))
+    if key not in _FONT_LISTS:
+        _FONT_LISTS[key] = _build_font_list(uid, binds, env, limits, dest_dir)
+    return list(_FONT_LISTS[key])
+
+
+def _build_font_list(uid, binds, env, limits, dest_dir) -> list:
+    import re
+    import tempfile
+    from multiprocessing import util as mp_util
+    tmp = tempfile.mkdtemp(prefix="ag-fonts-")
+    # a forked pool worker skips atexit: multiprocessing's finaliser removes it at the worker's exit
+    mp_util.Finalize(None, shutil.rmtree, args=(tmp,), kwargs={"ignore_errors": True}, exitpriority=1)
+    os.chmod(tmp, 0o711)
+    cfg = {"uid": uid, "binds": [list(b) for b in binds], "limits": dict(limits), "files": [],
+           "mnt": os.path.join(tmp, "mnt"), "argv": [sys.executable, "-c", _FONT_LIST_CODE], "env": env}
+    try:
+        r = subprocess.run([sys.executable, "-m", "autograder.launch", json.dumps(cfg)], capture_output=True,
+                           text=True, timeout=60, cwd=tmp)
+        built = json.loads(r.stdout) if r.returncode == 0 and r.stdout.strip() else {}
+        name, text = built.get("name", ""), built.get("text", "")
+        if not re.fullmatch(r"fontlist-v[\w.]+\.json", name):
+            return []
+        json.loads(text)
+    except (OSError, ValueError, subprocess.SubprocessError, AttributeError):
+        return []
+    path = os.path.join(tmp, name)
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)
+    os.chmod(path, 0o644)
+    return [(path, "%s/%s" % (dest_dir.rstrip("/"), name))]
