@@ -6,7 +6,9 @@ A grading run is three stages, each with one job:
   set-up (chapters, references, sandbox, gradebook), and the submissions: a :class:`Plan` of the
   tasks to grade now, the results reused from the previous run and the submissions refused;
 * :func:`run`: the tasks graded in worker processes (or on Dask), ``done(result)`` for each;
-  here :func:`record` (gradebook and the resume state, :mod:`autograder.state`);
+  here :func:`record` (gradebook and the resume state, :mod:`autograder.state`). The chapters
+  are registered in the gradebook (:func:`register_chapters`) once the tasks are handed out,
+  while the workers start their kernels, and before the first result is recorded;
 * :func:`finish`: feedback, report, LMS grade files, the closing summary and the exit status.
 """
 from __future__ import annotations
@@ -33,7 +35,7 @@ import subprocess
 import time
 
 from . import config, gradebook, intake, job, lms, reference, report, sandbox, verdict
-from .records import Event, EventKind, Status, Task, add_event
+from .records import Event, EventKind, Status, SubmissionResult, Task, add_event
 from .state import RunState
 
 
@@ -243,10 +245,10 @@ def fontconfig_dir(out: pathlib.Path):
 
 
 def _refused_result(it, maxes=None):
-    return {"student": it.student, "chapter": it.chapter or "(unknown)", "status": Status.REFUSED,
-            "reason": it.refused, "cells": {}, "score": 0.0, "max_score": (maxes or {}).get(it.chapter, 0.0),
-            "anomalies": [], "events": [],
-            "notes": list(it.notes), "tampering": [], "weak_tests": [], "source": it.source, "lms": it.lms}
+    res = SubmissionResult(it.student, it.chapter or "(unknown)", status=Status.REFUSED, reason=it.refused,
+                           max_score=(maxes or {}).get(it.chapter, 0.0), notes=list(it.notes)).as_dict()
+    res.update(source=it.source, lms=it.lms)
+    return res
 
 
 def _late_text(res, due):
@@ -318,7 +320,6 @@ def plan(args) -> Plan:
              state=RunState.resume(out, args.fresh, args.seed), started=started)
     collect_submissions(p, args.submissions)
     p.due_dates = {ch: datetime_utc(when) for ch, when in settings.due_dates.items()}
-    register_chapters(p)
     p.binds, p.kernel_env = kernel_setup(course, settings, args.data_dir, out, unsafe, p.problems)
     for ch in chapters:
         p.fingerprints[ch] = _chapter_fingerprint(course.solutions, ch)
@@ -488,11 +489,16 @@ def task_spec(p: Plan, it, sha) -> Task:
 
 
 # ------------------------------------------------------------ stage 2: run
-def run(tasks, done, jobs=1, scheduler=None, cluster=None, quiet=False):
+def run(tasks, done, jobs=1, scheduler=None, cluster=None, quiet=False, meanwhile=None):
     """Grade ``tasks`` in worker processes, or on Dask with ``scheduler``/``cluster``; ``done(result)``
-    in this process as each ends.  Ctrl-C ends every worker, sandbox and kernel, then raises
-    KeyboardInterrupt."""
+    in this process as each ends.  ``meanwhile()``, when given, runs in this process once the tasks
+    are handed out and before the first result is taken (work that need not wait for the workers,
+    such as registering the chapters in the gradebook, then costs no time of its own); it runs
+    even when there is nothing to grade, and what it raises ends the run.  Ctrl-C ends every
+    worker, sandbox and kernel, then raises KeyboardInterrupt."""
     if not tasks:
+        if meanwhile:
+            meanwhile()
         return
     bar = _progress_bar(len(tasks), quiet)
     progress = (lambda: bar.update(1)) if bar else None
@@ -501,10 +507,12 @@ def run(tasks, done, jobs=1, scheduler=None, cluster=None, quiet=False):
     try:
         if scheduler or cluster:
             from . import distributed
-            distributed.run(tasks, done, scheduler=scheduler, n_workers=jobs, progress=progress, crashed=_crashed)
+            distributed.run(tasks, done, scheduler=scheduler, n_workers=jobs, progress=progress, crashed=_crashed,
+                            meanwhile=meanwhile)
         else:
-            _run_in_processes(tasks, done, jobs, progress)
-    except KeyboardInterrupt:
+            _run_in_processes(tasks, done, jobs, progress, meanwhile)
+    except BaseException:
+        # Ctrl-C, or a fault of ``meanwhile``: no worker, sandbox or kernel outlives the run
         _end_children()
         raise
     finally:
@@ -513,7 +521,7 @@ def run(tasks, done, jobs=1, scheduler=None, cluster=None, quiet=False):
             bar.close()
 
 
-def _run_in_processes(tasks, done, jobs, progress):
+def _run_in_processes(tasks, done, jobs, progress, meanwhile=None):
     # always in worker processes (one for --jobs 1): Ctrl-C then ends a whole process tree
     # at once instead of unwinding a kernel's event loop in this process
     ctx = mp.get_context("fork")
@@ -523,6 +531,8 @@ def _run_in_processes(tasks, done, jobs, progress):
     pool = cf.ProcessPoolExecutor(max_workers=jobs, mp_context=ctx, initializer=_init_worker, initargs=(q,))
     try:
         futs = {pool.submit(job.grade_one, s): s for s in tasks}
+        if meanwhile:
+            meanwhile()
         for fut in cf.as_completed(futs):
             try:
                 res = fut.result()
@@ -531,7 +541,7 @@ def _run_in_processes(tasks, done, jobs, progress):
             done(res)
             if progress:
                 progress()
-    except KeyboardInterrupt:
+    except BaseException:
         _end_children()
         pool.shutdown(wait=False, cancel_futures=True)
         raise
@@ -549,10 +559,8 @@ def _progress_bar(total, quiet):
 
 
 def _crashed(task, exc):
-    return {"student": task.student, "chapter": task.chapter, "status": Status.ERROR,
-            "reason": "worker crashed: %s" % exc, "cells": {}, "score": 0.0,
-            "max_score": 0.0, "anomalies": [], "events": [], "notes": [], "tampering": [],
-            "sha256": task.sha256}
+    return SubmissionResult(task.student, task.chapter, sha256=task.sha256, status=Status.ERROR,
+                            reason="worker crashed: %s" % exc).as_dict()
 
 
 def record(p: Plan, res):
@@ -656,8 +664,9 @@ def grade(args) -> int:
     """plan, run, finish (raises SetupError, exit status 2, for a usage or set-up error)."""
     p = plan(args)
     try:
+        # the chapters are registered while the workers start their kernels and grade
         run(p.tasks, functools.partial(record, p), jobs=p.settings.jobs, scheduler=args.scheduler,
-            cluster=args.cluster, quiet=args.quiet)
+            cluster=args.cluster, quiet=args.quiet, meanwhile=functools.partial(register_chapters, p))
     except KeyboardInterrupt:
         p.state.compact()
         print("\nautograder: interrupted; %d results kept in %s, re-run to resume" % (len(p.results), p.state.path),

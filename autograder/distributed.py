@@ -101,12 +101,13 @@ def local_cluster(n_workers: int):
 
 
 def run(specs, done, scheduler: str | None = None, n_workers: int = 2, progress=None,
-        crashed=None) -> None:
+        crashed=None, meanwhile=None) -> None:
     """Grade ``specs`` on a Dask cluster, calling ``done(result)`` in this process as each ends.
 
     scheduler: the address of an existing scheduler, or None for a local cluster of
                ``n_workers`` workers started (and stopped) here.
     crashed:   ``spec, exception -> result`` for a task that failed on every worker it was tried on.
+    meanwhile: run here once every task is submitted, before the first result is taken.
     """
     from distributed import Client, as_completed
 
@@ -125,6 +126,8 @@ def run(specs, done, scheduler: str | None = None, n_workers: int = 2, progress=
                 spec.student, spec.chapter, spec.sha256[:12]), pure=False)
             futures[fut] = spec
             as_done.add(fut)
+        if meanwhile:
+            meanwhile()
         for fut in as_done:
             spec = futures[fut]
             try:
