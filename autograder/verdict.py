@@ -18,6 +18,7 @@ instructor changed the source after release (a note, not tampering).
 from __future__ import annotations
 
 import ast
+import functools
 import json
 import pathlib
 import subprocess
@@ -46,10 +47,17 @@ def _dotted(node):
 
 def patched_machinery(src: str) -> list[str]:
     """Lines of ``src`` that patch the test machinery, as short descriptions."""
+    return list(_patches(src))
+
+
+# The main process classifies every result: a class's notebooks share most cells (the release's
+# stubs, unchanged cells), so each distinct cell text is parsed once per run.
+@functools.lru_cache(maxsize=8192)
+def _patches(src: str) -> tuple:
     try:
         tree = ast.parse(strip_magics(src))
     except SyntaxError:
-        return []
+        return ()
     aliases = {}
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
@@ -98,29 +106,35 @@ def patched_machinery(src: str) -> list[str]:
             elif last in ("append", "insert", "extend", "register") and isinstance(f, ast.Attribute) and \
                     isinstance(f.value, ast.Attribute) and hooked(f.value):
                 found.append("line %d adds to %s" % (node.lineno, f.value.attr))
-    return found
+    return tuple(found)
 
 
 def syntax_errors(nb) -> list[str]:
     """'cell N (grade id), line L: message' for every code cell that does not compile."""
     out = []
-    flags = ast.PyCF_ALLOW_TOP_LEVEL_AWAIT
     for i, cell in enumerate(nb.get("cells", []), start=1):
         if cell.get("cell_type") != "code":
             continue
         src = cell.get("source", "")
-        src = "".join(src) if isinstance(src, list) else src
-        try:
-            compile(strip_magics(src), "<cell %d>" % i, "exec", flags=flags, dont_inherit=True)
-        except SyntaxError as exc:
+        error = _compile_error("".join(src) if isinstance(src, list) else str(src))
+        if error is not None:
             gid = nb_meta(cell).get("grade_id")
-            text = (exc.text or "").strip()
+            lineno, kind, msg, text = error
             out.append("cell %d%s, line %s: %s: %s%s" % (
-                i, " (%s)" % gid if gid else "", exc.lineno, type(exc).__name__, exc.msg,
-                " in %r" % text[:80] if text else ""))
-        except (ValueError, TypeError):
-            pass
+                i, " (%s)" % gid if gid else "", lineno, kind, msg, " in %r" % text[:80] if text else ""))
     return out
+
+
+@functools.lru_cache(maxsize=8192)
+def _compile_error(src: str):
+    """(line, kind, message, text) of the syntax error of a cell's source, or None."""
+    try:
+        compile(strip_magics(src), "<cell>", "exec", flags=ast.PyCF_ALLOW_TOP_LEVEL_AWAIT, dont_inherit=True)
+    except SyntaxError as exc:
+        return exc.lineno, type(exc).__name__, exc.msg, (exc.text or "").strip()
+    except (ValueError, TypeError):
+        pass
+    return None
 
 
 def earlier_releases(course: pathlib.Path, chapter: str, limit=30, release="notebooks") -> list[dict]:

@@ -133,6 +133,18 @@ def replay_serial_work(course, results_dir, db_path):
     for r in results:
         gradebook.record(url, r)
     t_record = (time.perf_counter() - t0) / len(results)
+    # the verdict (tampering, syntax errors, caps) is decided in the main process too
+    from copy import deepcopy
+
+    from autograder import verdict
+    verdict._patches.cache_clear()
+    verdict._compile_error.cache_clear()
+    t0 = time.perf_counter()
+    for r in results:
+        ch = r["chapter"]
+        verdict.classify(deepcopy(r), course / "submitted" / r["student"] / ch / ("%s.ipynb" % ch),
+                         course / "solutions" / ch / ("%s.ipynb" % ch))
+    t_verdict = (time.perf_counter() - t0) / len(results)
     from autograder.state import RunState
     folder = results_dir / "state.replay"
     folder.mkdir()
@@ -146,7 +158,7 @@ def replay_serial_work(course, results_dir, db_path):
         state_at[size] = (time.perf_counter() - t0) / size
     state.close()
     shutil.rmtree(folder)
-    return {"record": t_record, "state_at": state_at, "results": len(results)}
+    return {"record": t_record, "verdict": t_verdict, "state_at": state_at, "results": len(results)}
 
 
 def _cycle(items, n):
@@ -157,14 +169,14 @@ def _cycle(items, n):
 def projection(per_core, fixed, serial):
     """Hours to grade N submissions on C cores (Amdahl, conservative).
 
-    T = fixed + N * (record + a journal line of the resume state) + N * per_core / C:
+    T = fixed + N * (record + verdict + a journal line of the resume state) + N * per_core / C:
     per_core is the measured seconds per submission and core with every core busy (the
     --jobs 2 run on 2 cores); the main process's per-result work is counted as serial,
     not overlapped with the workers (in a run it mostly is).
     """
     rows = []
     for n in SIZES:
-        s = serial["record"] + serial["state_at"][n]
+        s = serial["record"] + serial["verdict"] + serial["state_at"][n]
         rows.append((n, s, [(fixed + n * s + n * per_core / c) / 3600 for c in CORES]))
     return rows
 
@@ -185,14 +197,14 @@ def markdown(meta, figures, serial, rows, per_core, fixed):
         speed = "%.2f" % (one / mean) if label in (JOBS2, DASK2) else ""
         out.append("| %s | %s | %.2f | %.2fx | %s |" % (label, each, mean / n, mean / raw, speed))
     out += ["", "Main process, per result (replayed on the graded results of the --jobs 1 run): gradebook "
-            "record %.3f s; resume-state journal line %s. Fixed cost of "
-            "a run (start-up, gradebook registration, report; --jobs 1 time less the workers' seconds): "
-            "%.1f s." % (serial["record"], ", ".join("%.4f s over %d results" % (v, k)
-                                                     for k, v in serial["state_at"].items()), fixed), "",
+            "record %.3f s; verdict (tampering, syntax errors, caps) %.3f s; resume-state journal line %s. "
+            "Fixed cost of a run (start-up, report; --jobs 1 time less the workers' seconds): "
+            "%.1f s." % (serial["record"], serial["verdict"], ", ".join(
+                "%.5f s over %d results" % (v, k) for k, v in serial["state_at"].items()), fixed), "",
             "## Projection: hours to grade", "",
             "Assumes: %.2f s per submission and core with every core busy (measured: --jobs 2 on this "
-            "%d-core machine), the main process's per-result work serial (Amdahl: gradebook record plus "
-            "a line appended to the resume state's journal), the fixed cost once; no shared-file-system "
+            "%d-core machine), the main process's per-result work serial (Amdahl: gradebook record, "
+            "verdict and a line appended to the resume state's journal), the fixed cost once; no shared-file-system "
             "or scheduler limits. A planning figure." % (per_core, os.cpu_count()), "",
             "| submissions | serial s/result | " + " | ".join("%d cores" % c for c in CORES) + " |",
             "|---|---|" + "---|" * len(CORES)]
