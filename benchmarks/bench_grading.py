@@ -214,7 +214,8 @@ def markdown(meta, figures, serial, rows, per_core, fixed):
 
 
 def report(args, chapters, n, figures, serial, worker, final):
-    fixed = max(0.0, min(figures[JOBS1]["seconds"]) - worker)
+    # the workers' seconds are those of the first --jobs 1 run: pair it with that run's time
+    fixed = max(0.0, figures[JOBS1]["seconds"][0] - worker)
     per_core = statistics.mean(figures[JOBS2]["seconds"]) * 2 / n
     rows = projection(per_core, fixed, serial)
     meta = {"when": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "chapters": chapters, "n": n}
