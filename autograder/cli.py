@@ -31,7 +31,6 @@ import os
 import pathlib
 import shutil
 import signal
-import subprocess
 import time
 
 from . import config, gradebook, intake, job, lms, reference, report, sandbox, verdict
@@ -214,34 +213,6 @@ def _on_sigint(signum, frame):
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _end_children()
     raise KeyboardInterrupt
-
-
-# ------------------------------------------------------------ the sandbox's fontconfig
-FONTS_CONF = """<?xml version="1.0"?>
-<!DOCTYPE fontconfig SYSTEM "urn:fontconfig:fonts.dtd">
-<!-- written by the autograder: fonts for the kernel's sandbox, whose /etc has no fonts.conf -->
-<fontconfig>
-  <dir>/usr/share/fonts</dir>
-  <cachedir>%s</cachedir>
-</fontconfig>
-"""
-
-
-def fontconfig_dir(out: pathlib.Path):
-    """(folder with fonts.conf and a prebuilt cache, bind list, env) for the sandbox."""
-    d = out / ".sandbox" / "fontconfig"
-    cache = d / "cache"
-    cache.mkdir(parents=True, exist_ok=True)
-    conf = d / "fonts.conf"
-    conf.write_text(FONTS_CONF % "/etc/fonts/cache")
-    fc = shutil.which("fc-cache")
-    if fc and not any(cache.iterdir()):
-        host = d / "build.conf"
-        host.write_text(FONTS_CONF % cache)
-        subprocess.run([fc, "-s"], env=dict(os.environ, FONTCONFIG_FILE=str(host)), capture_output=True, timeout=120)
-    for p in [d] + list(d.rglob("*")):
-        os.chmod(p, 0o755 if p.is_dir() else 0o644)
-    return [(str(d), "/etc/fonts")], {"FONTCONFIG_FILE": "/etc/fonts/fonts.conf", "FONTCONFIG_PATH": "/etc/fonts"}
 
 
 def _refused_result(it, maxes=None):
@@ -463,7 +434,7 @@ def kernel_setup(course, settings, extra_data_dirs, out, unsafe, problems) -> tu
             env[var] = str(path)
     binds = sandbox.default_ro_binds(helpers, [d for d in data if d.is_dir()])
     if not unsafe:
-        fbinds, fenv = fontconfig_dir(out)
+        fbinds, fenv = sandbox.fontconfig_dir(out / ".sandbox" / "fontconfig")
         binds += fbinds
         env.update(fenv)
     return binds, env

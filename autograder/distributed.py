@@ -4,9 +4,10 @@
 started by hand, over SSH, by dask-jobqueue on SLURM or by dask-kubernetes); ``--cluster local``
 starts one on this machine. What a worker needs: bubblewrap, this course checkout at the same
 path as on the grading machine (the reference solutions, ``checks.py``, the helper package and
-the data are read from there), and the pinned environment. Submissions need not be on a shared
-file system: each task carries its submission folder's bytes, and brings the autograded notebook
-back as text.
+the data are read from there), and the pinned environment; what the grading machine wrote for
+the sandbox in its results folder (the fontconfig folder) each worker writes for itself.
+Submissions need not be on a shared file system: each task carries its submission folder's
+bytes, and brings the autograded notebook back as text.
 
 The main process stays the only writer of the gradebook, ``state.json`` and ``autograded/``:
 it records each result as its task completes, so resume and idempotence work as with
@@ -22,7 +23,7 @@ import pathlib
 import shutil
 import tempfile
 
-from . import job
+from . import job, sandbox
 from .records import Task
 
 __all__ = ["pack_spec", "grade_task", "run", "local_cluster"]
@@ -72,6 +73,8 @@ def grade_task(packed: dict) -> tuple:
             (sub / name).write_bytes(data)
         spec = {k: v for k, v in packed.items() if k not in ("packed_files", "packed_name")}
         spec["notebook"] = str(sub / packed["packed_name"])
+        # a worker on another machine has no copy of the grading machine's results folder
+        spec["binds"] = sandbox.binds_on_this_machine(spec["binds"])
         spec["autograded_dir"] = str(tmp / "autograded")
         res = job.grade_one(spec)
         text = None

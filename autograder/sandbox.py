@@ -235,3 +235,56 @@ def _build_font_list(uid, binds, env, limits, dest_dir) -> list:
         f.write(text)
     os.chmod(path, 0o644)
     return [(path, "%s/%s" % (dest_dir.rstrip("/"), name))]
+
+
+# ------------------------------------------------------------------ fontconfig
+# The sandbox's /etc has no fonts.conf: the grader writes one, with a prebuilt cache, and binds
+# the folder read-only at /etc/fonts, so that plots draw text without "Fontconfig error" lines.
+FONTS_CONF = """<?xml version="1.0"?>
+<!DOCTYPE fontconfig SYSTEM "urn:fontconfig:fonts.dtd">
+<!-- written by the autograder: fonts for the kernel's sandbox, whose /etc has no fonts.conf -->
+<fontconfig>
+  <dir>/usr/share/fonts</dir>
+  <cachedir>%s</cachedir>
+</fontconfig>
+"""
+FONTS_MOUNT = "/etc/fonts"
+
+
+def fontconfig_dir(d: pathlib.Path):
+    """(bind list, env) of folder ``d``, filled with fonts.conf and a prebuilt cache for the sandbox."""
+    d = pathlib.Path(d)
+    cache = d / "cache"
+    cache.mkdir(parents=True, exist_ok=True)
+    conf = d / "fonts.conf"
+    conf.write_text(FONTS_CONF % (FONTS_MOUNT + "/cache"))
+    fc = shutil.which("fc-cache")
+    if fc and not any(cache.iterdir()):
+        host = d / "build.conf"
+        host.write_text(FONTS_CONF % cache)
+        subprocess.run([fc, "-s"], env=dict(os.environ, FONTCONFIG_FILE=str(host)), capture_output=True, timeout=120)
+    for p in [d] + list(d.rglob("*")):
+        os.chmod(p, 0o755 if p.is_dir() else 0o644)
+    return [(str(d), FONTS_MOUNT)], {"FONTCONFIG_FILE": FONTS_MOUNT + "/fonts.conf", "FONTCONFIG_PATH": FONTS_MOUNT}
+
+
+_LOCAL_FONTCONFIG: dict = {}
+
+
+def binds_on_this_machine(binds) -> list:
+    """``binds`` for a worker on another machine: the fontconfig folder the grading machine wrote
+    in its results folder is not there, so this process writes its own (once) and binds that.
+    Every other bind must exist at the same path (the course checkout and its environment)."""
+    out = []
+    for src, dest in binds:
+        if dest == FONTS_MOUNT and not os.path.isdir(src):
+            if os.getpid() not in _LOCAL_FONTCONFIG:
+                import tempfile
+                from multiprocessing import util as mp_util
+                tmp = tempfile.mkdtemp(prefix="ag-fontconfig-")
+                mp_util.Finalize(None, shutil.rmtree, args=(tmp,), kwargs={"ignore_errors": True}, exitpriority=1)
+                os.chmod(tmp, 0o711)
+                _LOCAL_FONTCONFIG[os.getpid()] = fontconfig_dir(pathlib.Path(tmp) / "fontconfig")[0][0][0]
+            src = _LOCAL_FONTCONFIG[os.getpid()]
+        out.append((src, dest))
+    return out

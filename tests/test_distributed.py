@@ -135,3 +135,27 @@ def test_local_dask_cluster_matches_jobs_1(tmp_path):
     b = _grade(subs, tmp_path / "b", course, ["--cluster", "local", "--jobs", "2"])
     assert b.wait(timeout=600) == 0, b.stderr.read()
     assert _scores(tmp_path / "a") == _scores(tmp_path / "b")
+
+
+@needs_sandbox
+def test_a_worker_on_another_machine_writes_its_own_fontconfig(tmp_path):
+    """The fontconfig folder lives in the grading machine's results folder; a worker elsewhere
+    has none: it must write its own, not fail every kernel on a missing bind."""
+    from autograder import cli, distributed
+    course, subs = _class(tmp_path, n=1)
+    args = cli.build_parser().parse_args(["grade", str(subs), "--out", str(tmp_path / "res"), "--course-dir",
+                                          str(course), "--gradebook", str(tmp_path / "gb.db")] + FAST)
+    task, = cli.plan(args).tasks
+    packed = distributed.pack_spec(task)
+    fonts = [b for b in packed["binds"] if b[1] == sandbox.FONTS_MOUNT]
+    assert fonts, "the kernels bind no fontconfig folder"
+    elsewhere = str(tmp_path / "not-on-this-machine" / "fontconfig")
+    packed["binds"] = [(elsewhere, dest) if dest == sandbox.FONTS_MOUNT else (src, dest)
+                       for src, dest in packed["binds"]]
+    local = sandbox.binds_on_this_machine(packed["binds"])
+    (src, _dest), = [b for b in local if b[1] == sandbox.FONTS_MOUNT]
+    assert src != elsewhere and os.path.isfile(os.path.join(src, "fonts.conf"))
+    assert [b for b in local if b[1] != sandbox.FONTS_MOUNT] == [b for b in packed["binds"]
+                                                                 if b[1] != sandbox.FONTS_MOUNT]
+    res, _text = distributed.grade_task(packed)
+    assert res["status"] == "graded" and res["score"] == res["max_score"] > 0, (res["reason"], res["events"])
