@@ -198,8 +198,9 @@ class Runner:
 
     A kernel started ahead is student-independent (an empty HOME, the run's binds, limits and
     environment) and serves exactly one submission: it is taken by the next run of this
-    worker, which copies its submission's files in before any cell runs, and is shut down at
-    the end of that run. It runs under the slot's second uid.
+    worker, which copies its submission's files in before any cell runs, and is killed at the
+    end of that run (reaped during the next one, :meth:`close_later`). It runs under the
+    slot's second uid.
     """
 
     def __init__(self, ahead: bool = True):

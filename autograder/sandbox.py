@@ -108,21 +108,41 @@ def available() -> tuple[bool, str]:
     if os.geteuid() != 0:
         # without root we cannot switch to a dedicated uid; still sandboxed by namespaces
         pass
-    import tempfile
-    tmp = tempfile.mkdtemp(prefix="ag-probe-")
-    os.chmod(tmp, 0o711)
-    cfg = {"uid": BASE_UID, "binds": [(str(p), str(p)) for p in python_roots()],
-           "limits": Limits().as_dict(), "files": [], "mnt": os.path.join(tmp, "mnt"),
-           "argv": [sys.executable, "-c", "import sys"], "env": kernel_env("/home/student")}
     try:
-        r = subprocess.run([sys.executable, "-m", "autograder.launch", json.dumps(cfg)],
-                           capture_output=True, text=True, timeout=30)
-        shutil.rmtree(tmp, ignore_errors=True)
+        r = run_sandboxed([sys.executable, "-c", "import sys"], BASE_UID,
+                          [(str(p), str(p)) for p in python_roots()], kernel_env("/home/student"),
+                          Limits().as_dict(), timeout=30)
         ok = r.returncode == 0
         _AVAILABLE = (ok, "" if ok else "bubblewrap does not work here: %s" % (r.stderr.strip()[-300:]))
     except Exception as exc:  # noqa: BLE001
         _AVAILABLE = (False, "bubblewrap does not work here: %s" % exc)
     return _AVAILABLE
+
+
+def run_sandboxed(argv, uid, binds, env, limits: dict, files=(), timeout=60) -> subprocess.CompletedProcess:
+    """Run ``argv`` (trusted code: a probe, the font-list builder) through the launcher, in a
+    sandbox with these binds, environment and limits; its output captured as text."""
+    import tempfile
+    tmp = tempfile.mkdtemp(prefix="ag-probe-")
+    try:
+        os.chmod(tmp, 0o711)
+        cfg = {"uid": uid, "binds": [list(b) for b in binds], "limits": dict(limits),
+               "files": [list(f) for f in files], "mnt": os.path.join(tmp, "mnt"), "argv": list(argv), "env": env}
+        return subprocess.run([sys.executable, "-m", "autograder.launch", json.dumps(cfg)], capture_output=True,
+                              text=True, timeout=timeout, cwd=tmp)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _process_folder(prefix: str) -> str:
+    """A folder of this process's own, removed when it exits (a forked pool worker skips atexit:
+    multiprocessing's finaliser runs there too)."""
+    import tempfile
+    from multiprocessing import util as mp_util
+    tmp = tempfile.mkdtemp(prefix=prefix)
+    mp_util.Finalize(None, shutil.rmtree, args=(tmp,), kwargs={"ignore_errors": True}, exitpriority=1)
+    os.chmod(tmp, 0o711)
+    return tmp
 
 
 def use_bwrap(path):
@@ -212,17 +232,8 @@ def font_list_files(uid: int, binds, env: dict, limits: dict) -> list:
 
 def _build_font_list(uid, binds, env, limits, dest_dir) -> list:
     import re
-    import tempfile
-    from multiprocessing import util as mp_util
-    tmp = tempfile.mkdtemp(prefix="ag-fonts-")
-    # a forked pool worker skips atexit: multiprocessing's finaliser removes it at the worker's exit
-    mp_util.Finalize(None, shutil.rmtree, args=(tmp,), kwargs={"ignore_errors": True}, exitpriority=1)
-    os.chmod(tmp, 0o711)
-    cfg = {"uid": uid, "binds": [list(b) for b in binds], "limits": dict(limits), "files": [],
-           "mnt": os.path.join(tmp, "mnt"), "argv": [sys.executable, "-c", _FONT_LIST_CODE], "env": env}
     try:
-        r = subprocess.run([sys.executable, "-m", "autograder.launch", json.dumps(cfg)], capture_output=True,
-                           text=True, timeout=60, cwd=tmp)
+        r = run_sandboxed([sys.executable, "-c", _FONT_LIST_CODE], uid, binds, env, limits)
         built = json.loads(r.stdout) if r.returncode == 0 and r.stdout.strip() else {}
         name, text = built.get("name", ""), built.get("text", "")
         if not re.fullmatch(r"fontlist-v[\w.]+\.json", name):
@@ -230,6 +241,7 @@ def _build_font_list(uid, binds, env, limits, dest_dir) -> list:
         json.loads(text)
     except (OSError, ValueError, subprocess.SubprocessError, AttributeError):
         return []
+    tmp = _process_folder("ag-fonts-")
     path = os.path.join(tmp, name)
     with open(path, "w", encoding="utf-8") as f:
         f.write(text)
@@ -279,12 +291,8 @@ def binds_on_this_machine(binds) -> list:
     for src, dest in binds:
         if dest == FONTS_MOUNT and not os.path.isdir(src):
             if os.getpid() not in _LOCAL_FONTCONFIG:
-                import tempfile
-                from multiprocessing import util as mp_util
-                tmp = tempfile.mkdtemp(prefix="ag-fontconfig-")
-                mp_util.Finalize(None, shutil.rmtree, args=(tmp,), kwargs={"ignore_errors": True}, exitpriority=1)
-                os.chmod(tmp, 0o711)
-                _LOCAL_FONTCONFIG[os.getpid()] = fontconfig_dir(pathlib.Path(tmp) / "fontconfig")[0][0][0]
+                folder = pathlib.Path(_process_folder("ag-fontconfig-")) / "fontconfig"
+                _LOCAL_FONTCONFIG[os.getpid()] = fontconfig_dir(folder)[0][0][0]
             src = _LOCAL_FONTCONFIG[os.getpid()]
         out.append((src, dest))
     return out

@@ -5,10 +5,7 @@ every font file again (a quarter of a second of each submission's kernel time).
 """
 import json
 import os
-import shutil
-import subprocess
 import sys
-import tempfile
 
 import pytest
 
@@ -23,17 +20,9 @@ IMPORT_MATPLOTLIB = ("import logging; logging.basicConfig(level=logging.INFO); "
 
 def _kernel_like(files, code):
     """Run ``code`` in a sandbox configured as a kernel is (binds, environment, limits)."""
-    # in /tmp, not pytest's tmp_path: the sandbox uid must traverse the launcher's mount folder
-    tmp = tempfile.mkdtemp(prefix="ag-test-fonts-")
-    os.chmod(tmp, 0o711)
-    cfg = {"uid": sandbox.BASE_UID, "binds": [list(b) for b in sandbox.default_ro_binds()],
-           "limits": sandbox.Limits().as_dict(), "files": files, "mnt": os.path.join(tmp, "mnt"),
-           "argv": [sys.executable, "-c", code], "env": sandbox.kernel_env("/home/student")}
-    try:
-        return subprocess.run([sys.executable, "-m", "autograder.launch", json.dumps(cfg)], capture_output=True,
-                              text=True, timeout=120, cwd=tmp)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+    return sandbox.run_sandboxed([sys.executable, "-c", code], sandbox.BASE_UID, sandbox.default_ro_binds(),
+                                 sandbox.kernel_env("/home/student"), sandbox.Limits().as_dict(), files=files,
+                                 timeout=120)
 
 
 def test_font_list_is_built_once_and_lands_in_mplconfigdir():
