@@ -27,10 +27,10 @@ import time
 import nbformat
 from jupyter_client.kernelspec import KernelSpec, KernelSpecManager, NoSuchKernel
 from jupyter_client.manager import AsyncKernelManager
-from nbclient import NotebookClient
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
 
 from . import sandbox, wire
+from .headless import HeadlessClient
 from .records import CellStatus, CheckError, CheckErrorKind, Event, EventKind
 
 GRACE = 10.0
@@ -60,8 +60,8 @@ class SingleSpecManager(KernelSpecManager):
         return self.spec
 
 
-class CappedClient(NotebookClient):
-    """NotebookClient that caps the output kept per cell."""
+class CappedClient(HeadlessClient):
+    """HeadlessClient that caps the output kept per cell."""
 
     output_cap = 1 << 20
 

@@ -103,11 +103,14 @@ def make_submissions(root: pathlib.Path, chapters, n: int):
 
 def bench_nbclient(subs):
     import nbformat
-    from nbclient import NotebookClient
+
+    # nbclient itself, minus the Output-widget echo that now and then stalls a cell for its
+    # whole timeout (autograder/headless.py): the limit, not the limit plus a lottery
+    from autograder.headless import HeadlessClient
     t0 = time.perf_counter()
     for nbp in sorted(subs.glob("*/*/*.ipynb")):
         nb = nbformat.read(str(nbp), as_version=4)
-        NotebookClient(nb, timeout=120, allow_errors=True, kernel_name="python3",
+        HeadlessClient(nb, timeout=120, allow_errors=True, kernel_name="python3",
                        resources={"metadata": {"path": str(nbp.parent)}}).execute(stderr=subprocess.DEVNULL)
     return time.perf_counter() - t0
 

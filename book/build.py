@@ -197,7 +197,9 @@ def execute_one(chapter: str, nb_json: str, out_path: str, timeout: int) -> floa
     import tempfile
 
     from jupyter_client import KernelManager
-    from nbclient import NotebookClient
+
+    # a chapter's Output widget would otherwise make its cell wait out the timeout now and then
+    from autograder.headless import HeadlessClient
 
     os.environ.update(BOOK_ENV)
     nb = nbformat.reads(nb_json, as_version=4)
@@ -207,7 +209,7 @@ def execute_one(chapter: str, nb_json: str, out_path: str, timeout: int) -> floa
     # sockets in a private folder cannot collide.
     with tempfile.TemporaryDirectory(prefix="book-kernel-") as sockets:
         km = KernelManager(kernel_name="python3", transport="ipc", ip=str(Path(sockets) / "kernel"))
-        client = NotebookClient(nb, km=km, timeout=timeout, kernel_name="python3", allow_errors=False,
+        client = HeadlessClient(nb, km=km, timeout=timeout, kernel_name="python3", allow_errors=False,
                                 resources={"metadata": {"path": str(folder if folder.is_dir() else REPO)}})
         start = time.perf_counter()
         client.execute()

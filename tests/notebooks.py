@@ -6,7 +6,8 @@ import time
 from pathlib import Path
 
 import nbformat
-from nbclient import NotebookClient
+
+from autograder.headless import HeadlessClient
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -39,7 +40,7 @@ def tags(cell) -> list[str]:
 def execute(path: Path, allow_errors: bool, timeout: int = 120):
     """Execute a notebook in its own folder; return (executed notebook, seconds)."""
     nb = nbformat.read(path, as_version=4)
-    client = NotebookClient(
+    client = HeadlessClient(
         nb, timeout=timeout, kernel_name="python3", allow_errors=allow_errors,
         resources={"metadata": {"path": str(path.parent)}},
     )

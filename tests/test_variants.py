@@ -11,9 +11,9 @@ import re
 
 import nbformat
 import pytest
-from nbclient import NotebookClient
 
 from autograder import reference, trusted
+from autograder.headless import HeadlessClient
 from check_audit import REPO
 
 SEEDS = ("a", "b", "c", "d", "e")
@@ -88,5 +88,5 @@ def test_notebook_runs_with_honest_answers(chapter):
                 cell.source = honest[names[0]]
                 swapped += 1
     assert swapped, "no answer cell of %s was replaced" % chapter
-    NotebookClient(nb, timeout=120, kernel_name="python3",
+    HeadlessClient(nb, timeout=120, kernel_name="python3",
                    resources={"metadata": {"path": str(path.parent)}}).execute()
