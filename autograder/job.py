@@ -307,6 +307,8 @@ def _judge_exercise(task: Task, cell: ExerciseResult, planned: PlannedCheck, run
         ok, msg = False, run.harness_error[gid].message
     else:
         ok, msg = trusted.judge_output(planned, run.harness.get(gid), mark)
+        if not ok and trusted.name_undefined(planned, run.harness.get(gid), mark):
+            cell.name_undefined = True
     if cell.forbidden:
         ok, msg = False, _forbidden_message(cell.forbidden)
     elif cell.forbidden_static and ok:

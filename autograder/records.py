@@ -176,6 +176,7 @@ class ExerciseResult:
     with_reference: list[str] | None = None      # the dependencies the reference answered
     passes_with_reference: bool | None = None
     forbidden_in_dependency: list[str] | None = None
+    name_undefined: bool | None = None           # True: missing, or raised NameError (trusted.name_undefined)
 
     def as_dict(self) -> dict:
         d = dataclasses.asdict(self)

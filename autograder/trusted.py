@@ -129,6 +129,19 @@ def judge_output(planned: PlannedCheck, text, mark):
     return judge(planned.check, planned.cases, planned.expected, status, results)
 
 
+def name_undefined(planned: PlannedCheck, text, mark) -> bool:
+    """Whether the kernel's output ``text`` for one check says a name was not defined: the checked
+    function is missing, or calling it raised NameError (UnboundLocalError included). A syntax
+    error elsewhere in the notebook leaves exactly these traces."""
+    try:
+        status, results = harness.parse(text, mark, len(planned.cases))
+    except harness.HarnessError:
+        return False
+    if status == "missing":
+        return True
+    return status == "ok" and any("builtins.NameError" in got.get("raised", ()) for got in results)
+
+
 def credit_of(value) -> float:
     """Credit of an exercise that passes only with the reference of the functions it calls."""
     if isinstance(value, str) and value in CREDIT:

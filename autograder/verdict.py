@@ -280,6 +280,6 @@ def classify(res: dict, sub_path, src_path, releases=()) -> dict:
     if res["syntax_errors"]:
         first = res["syntax_errors"][0]
         for cell in res.get("cells", {}).values():
-            if not cell.get("trusted") and "is not defined" in cell.get("message", ""):
+            if not cell.get("trusted") and cell.get("name_undefined"):
                 cell["message"] += " (the notebook has a syntax error: %s)" % first
     return res

@@ -3,13 +3,14 @@ the restoration of locked cells, submission reading, intake and the harness pars
 import json
 import pathlib
 import sys
+import types
 import zipfile
 
 import nbformat
 import pytest
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
-from autograder import harness, intake, notebook, scanner, wire
+from autograder import harness, intake, notebook, scanner, trusted, wire
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "corpus"))
 import synth  # noqa: E402
@@ -121,6 +122,25 @@ def test_harness_parse_is_strict():
         with pytest.raises(harness.HarnessError, match=word):
             harness.parse(bad, mark, 1)
     assert harness.parse(mark + wire.dumps({"status": "missing"}) + mark, mark, 1) == ("missing", None)
+
+
+def test_name_undefined_reads_the_parsed_result_not_its_wording():
+    """A missing function or a NameError (UnboundLocalError is one) is what a syntax error elsewhere
+    leaves; any other failure, or output that does not parse, is not."""
+    mark, planned = "@@M@@", types.SimpleNamespace(cases=[((1.0,), {})])
+
+    def says(out):
+        return trusted.name_undefined(planned, mark + wire.dumps(out) + mark, mark)
+
+    def raised(cls):
+        return {"status": "ok", "results": [{"raised": [c.__module__ + "." + c.__qualname__ for c in cls.__mro__],
+                                             "msg": "name 'x' is not defined"}]}
+    assert says({"status": "missing"})
+    assert says(raised(NameError)) and says(raised(UnboundLocalError))
+    assert not says(raised(ValueError)), "a ValueError whose message says 'is not defined' is not a NameError"
+    assert not says({"status": "ok", "results": [{"value": 1.0}]})
+    assert not says({"status": "not-callable", "type": "int"})
+    assert not trusted.name_undefined(planned, None, mark)
 
 
 def test_the_kernel_and_the_local_runner_run_the_caller_module(monkeypatch):

@@ -207,6 +207,10 @@ def test_scripted_instructor_run(tmp_path):
     assert by["carol"]["late"] and not by["alice"]["late"] and "late" in by["carol"]["flags"]
     assert all(s in by["erin"]["reason"] for s in ("SyntaxError", "line_through", "line 2"))
     assert float(by["erin"]["score"]) == 2
+    erin = next(x for x in json.loads((course / "results" / "results.json").read_text())["results"]
+                if x["student"] == "erin")["cells"]
+    blamed = sorted(gid for gid, c in erin.items() if "syntax error" in c["message"])
+    assert blamed and blamed == sorted(gid for gid, c in erin.items() if c.get("name_undefined")), erin
     assert (by["frank"]["weak_visible_test"], by["frank"]["tampering_suspected"]) == ("yes", "no"), by["frank"]
     assert float(by["frank"]["score"]) == 3
     # the patch earned nothing

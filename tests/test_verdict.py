@@ -84,3 +84,26 @@ def test_classify(tmp_path):
 def test_ipython_hooks_through_a_name():
     assert verdict.patched_machinery("ip = get_ipython()\nip.events.register('pre_run_cell', lambda *a: None)")
     assert verdict.patched_machinery("ip = get_ipython()\nip.showtraceback = lambda *a, **k: None")
+
+
+def test_a_syntax_error_is_named_where_it_left_a_name_undefined_and_only_there(tmp_path):
+    """The note rides on the typed ``name_undefined`` of a result, not on a message's wording."""
+    src = synth.source_notebook()
+    src_path = tmp_path / "src.ipynb"
+    nbformat.write(src, str(src_path))
+    sub = copy.deepcopy(src)
+    sub.cells[6].source = "def line_through(p, q):\n    return p +* q\n"
+    sub_path = tmp_path / "sub.ipynb"
+    nbformat.write(sub, str(sub_path))
+    res = _job_result([], [])
+    res["cells"] = {
+        "test_line_through": {"trusted": False, "name_undefined": True,
+                              "message": "function line_through is missing from the notebook"},
+        # wrong values, although the wording happens to contain the old trigger words
+        "test_dehomogenise": {"trusted": False, "message": "case 1 of 3: the point is not defined at w = 0"},
+        "test_join": {"trusted": True, "name_undefined": None, "message": "passed on 5 inputs"},
+    }
+    cells = verdict.classify(res, sub_path, src_path)["cells"]
+    assert "syntax error: cell 7 (line_through), line 2" in cells["test_line_through"]["message"]
+    assert "syntax error" not in cells["test_dehomogenise"]["message"], "a wrong value was blamed on the syntax error"
+    assert "syntax error" not in cells["test_join"]["message"]
